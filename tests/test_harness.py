@@ -53,3 +53,34 @@ def test_cli_list_and_unknown_case(capsys: pytest.CaptureFixture[str]) -> None:
 def test_case_result_defaults() -> None:
     r = CaseResult(metrics=[])
     assert r.params == {} and r.data == {}
+
+
+def test_failing_metric_fails_the_run(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A case whose metric misses its tolerance makes `sdfiber bench run` exit 1 (issue 7).
+
+    The case is registered only inside this test (and removed afterwards); a passing
+    twin shows the exit status depends on the verdict, not on the registration.
+    """
+    from benchmarks import registry
+    from sdfiber_cli import main
+
+    load_cases()
+
+    @registry.register("_test_failing", suite="full", solver="none", reference="1 + 1 = 2")
+    def _failing(ctx: registry.RunContext) -> CaseResult:
+        return CaseResult(metrics=[Metric("one_plus_one", 3.0, 2.0, 1e-12, reason="exact")])
+
+    @registry.register("_test_passing", suite="full", solver="none", reference="1 + 1 = 2")
+    def _passing(ctx: registry.RunContext) -> CaseResult:
+        return CaseResult(metrics=[Metric("one_plus_one", 2.0, 2.0, 1e-12, reason="exact")])
+
+    try:
+        out = str(tmp_path)
+        assert main(["bench", "run", "--case", "_test_passing", "--out", out]) == 0
+        capsys.readouterr()
+        assert main(["bench", "run", "--case", "_test_failing", "--out", out]) == 1
+        tail = capsys.readouterr().out.strip().splitlines()[-1]
+        assert "_test_failing: one_plus_one" in tail
+    finally:
+        registry.CASES.pop("_test_failing", None)
+        registry.CASES.pop("_test_passing", None)
