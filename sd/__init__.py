@@ -21,10 +21,10 @@ import os as _os
 # explicit setting wins.
 _os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
-from sd.integrate import METHODS, Trajectory, simulate
+from sd.integrate import METHODS, SimulationError, Trajectory, simulate
 from sd.observables import half_turn_times, rotation_period
 from sd.solver import State, solve
-from sd.system import Box, Fiber, SimpleShear, Sphere, System
+from sd.system import Box, Fiber, OverlapError, SimpleShear, Sphere, System
 
 __version__ = "0.1.0"
 
@@ -32,7 +32,9 @@ __all__ = [
     "Box",
     "Fiber",
     "METHODS",
+    "OverlapError",
     "SimpleShear",
+    "SimulationError",
     "Sphere",
     "State",
     "System",

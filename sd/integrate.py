@@ -20,9 +20,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from sd.solver import solve_configuration
-from sd.system import System
+from sd.system import OverlapError, System, as_bool
 
-__all__ = ["Trajectory", "simulate", "METHODS"]
+__all__ = ["Trajectory", "SimulationError", "simulate", "step_sizes", "METHODS"]
 
 METHODS = ("rk4", "ab2", "euler")
 
@@ -118,19 +118,51 @@ class Trajectory:
         return paths
 
 
+class SimulationError(RuntimeError):
+    """A run stopped by a fault inside a step (overlap, singular matrix, non-finite values).
+
+    ``trajectory`` holds the saved states up to the last good step (also written to the
+    checkpoint file when one was given), ``time`` the time of the last good step.
+    """
+
+    def __init__(self, message: str, trajectory: Trajectory, time: float) -> None:
+        super().__init__(message)
+        self.trajectory = trajectory
+        self.time = time
+
+
 def _validate(
-    t_end: float, dt: float, method: str, save_every: int, checkpoint_every: int
+    system: System, t_end: float, dt: float, method: str, save_every: int,
+    checkpoint_every: int, progress: object,
 ) -> None:
+    if not isinstance(system, System):
+        raise ValueError(f"system must be an sd.System, got {type(system).__name__}")
     for name, v in (("t_end", t_end), ("dt", dt)):
-        if not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+        if (isinstance(v, bool) or not isinstance(v, (int, float, np.floating))
+                or not math.isfinite(v) or v <= 0):
             raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
     if dt > t_end:
         raise ValueError(f"dt must be <= t_end, got dt={dt!r} > t_end={t_end!r}")
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     for name, v in (("save_every", save_every), ("checkpoint_every", checkpoint_every)):
-        if not isinstance(v, int) or v < 1:
+        if isinstance(v, bool) or not isinstance(v, int) or v < 1:
             raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
+    if not (isinstance(progress, (bool, np.bool_)) or callable(progress)):
+        raise ValueError(f"progress must be True, False or a callable, got {progress!r}")
+
+
+def step_sizes(t_end: float, dt: float) -> np.ndarray:
+    """The steps of a run to exactly ``t_end``: dt repeated, then one shorter last step.
+
+    A remainder below 1e-9 dt counts as round-off (t_end a multiple of dt).
+    """
+    n_full = int(math.floor(t_end / dt * (1.0 + 1e-12) + 1e-9))
+    rest = t_end - n_full * dt
+    steps = np.full(n_full, float(dt))
+    if rest > 1e-9 * dt:
+        steps = np.append(steps, rest)
+    return steps
 
 
 def simulate(
@@ -146,6 +178,8 @@ def simulate(
 ) -> Trajectory:
     """Integrate the bodies of ``system`` from t = 0 to ``t_end`` with step ``dt``.
 
+    The run ends exactly at ``t_end``: when ``t_end`` is not a multiple of ``dt``
+    the last step is shorter (AB2 uses its variable-step form there).
     ``lubrication`` as in :func:`sd.solve` (default on).
 
     Nothing is lost on interruption: Ctrl-C (KeyboardInterrupt) ends the run and
@@ -153,15 +187,25 @@ def simulate(
     and with ``checkpoint="run.npz"`` the saved states are also written there every
     ``checkpoint_every`` steps and at the end (:meth:`Trajectory.load_npz` reads it).
 
+    Faults never produce silent numbers: after each step the separations between
+    different bodies are checked, and an overlap, a singular matrix or a non-finite
+    velocity stops the run with :class:`SimulationError` naming the cause and the
+    time; its ``trajectory`` (also written to the checkpoint) ends at the last good
+    step.
+
     ``progress=True`` prints a progress line to stderr about every 5 s of wall
     time; a callable is called as ``progress(t, t_end)`` after each step.
     """
-    _validate(t_end, dt, method, save_every, checkpoint_every)
-    n_steps = int(round(t_end / dt))
+    _validate(system, t_end, dt, method, save_every, checkpoint_every, progress)
+    lubrication = as_bool("lubrication", lubrication)
+    steps = step_sizes(float(t_end), float(dt))
+    n_steps = steps.size
     nb = system.n_bodies
 
     def rhs(c: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         st = solve_configuration(system, c, a, lubrication)
+        if not (np.all(np.isfinite(st.body_velocity)) and np.all(np.isfinite(st.body_omega))):
+            raise FloatingPointError("the solve returned non-finite body velocities")
         return st.body_velocity, st.body_omega
 
     c = system.body_centers().copy()
@@ -170,45 +214,75 @@ def simulate(
     ts, cs, as_, ws = [0.0], [c.copy()], [a.copy()], []
     meta = {"dt": dt, "method": method, "lubrication": lubrication, "interrupted": False}
 
-    def snapshot() -> Trajectory:
+    def snapshot(final_omega: bool = True) -> Trajectory:
         om = list(ws)
-        if len(om) < len(ts):
-            om.append(rhs(cs[-1], as_[-1])[1].copy())
-        return Trajectory(t=np.asarray(ts), body_center=np.asarray(cs),
-                          body_angle=np.asarray(as_), body_omega=np.asarray(om).reshape(-1, nb),
+        n = len(ts)
+        if len(om) < n and final_omega:
+            try:
+                om.append(rhs(cs[-1], as_[-1])[1].copy())
+            except Exception:  # the last saved state itself cannot be solved
+                n -= 1
+        n = min(n, len(om))
+        return Trajectory(t=np.asarray(ts[:n]), body_center=np.asarray(cs[:n]),
+                          body_angle=np.asarray(as_[:n]),
+                          body_omega=np.asarray(om[:n]).reshape(-1, nb),
                           n_fibers=len(system.fibers), meta=dict(meta))
 
     prev: tuple[np.ndarray, np.ndarray] | None = None
+    h_prev = float(dt)
+    t = 0.0
     t0 = last = time.perf_counter()
     try:
-        for step in range(n_steps):
-            k1 = rhs(c, a)
-            if len(ws) < len(ts):
-                ws.append(k1[1].copy())
-            if method == "euler":
-                c, a = c + dt * k1[0], a + dt * k1[1]
-            elif method == "ab2" and prev is not None:
-                c = c + dt * (1.5 * k1[0] - 0.5 * prev[0])
-                a = a + dt * (1.5 * k1[1] - 0.5 * prev[1])
-            else:  # rk4, and the first step of ab2
-                k2 = rhs(c + 0.5 * dt * k1[0], a + 0.5 * dt * k1[1])
-                k3 = rhs(c + 0.5 * dt * k2[0], a + 0.5 * dt * k2[1])
-                k4 = rhs(c + dt * k3[0], a + dt * k3[1])
-                c = c + dt / 6.0 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
-                a = a + dt / 6.0 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
-            prev = k1
+        for step, h in enumerate(steps):
+            try:
+                k1 = rhs(c, a)
+                if len(ws) < len(ts):
+                    ws.append(k1[1].copy())
+                if method == "euler":
+                    c_new, a_new = c + h * k1[0], a + h * k1[1]
+                elif method == "ab2" and prev is not None:
+                    # variable-step Adams-Bashforth 2 (h = h_prev except a short last step)
+                    b0, b1 = 1.0 + 0.5 * h / h_prev, -0.5 * h / h_prev
+                    c_new = c + h * (b0 * k1[0] + b1 * prev[0])
+                    a_new = a + h * (b0 * k1[1] + b1 * prev[1])
+                else:  # rk4, and the first step of ab2
+                    k2 = rhs(c + 0.5 * h * k1[0], a + 0.5 * h * k1[1])
+                    k3 = rhs(c + 0.5 * h * k2[0], a + 0.5 * h * k2[1])
+                    k4 = rhs(c + h * k3[0], a + h * k3[1])
+                    c_new = c + h / 6.0 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+                    a_new = a + h / 6.0 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+                system.check_overlaps(c_new, a_new)
+            except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:
+                meta["error"] = f"{type(exc).__name__}: {exc}"
+                traj = snapshot()
+                if checkpoint:
+                    traj.save_npz(checkpoint)
+                what = "an overlap" if isinstance(exc, OverlapError) else type(exc).__name__
+                t_good = float(traj.t[-1]) if traj.t.size else math.nan
+                kept = (f"The trajectory up to t = {t_good:.6g} is on this exception "
+                        "(.trajectory)" + (f" and in {checkpoint}" if checkpoint else "")
+                        if traj.t.size else "Not even the initial state could be solved")
+                raise SimulationError(
+                    f"sd.simulate stopped by {what} in the step from t = {t:.6g} to "
+                    f"{t + h:.6g}: {exc}. {kept}; a smaller dt (or a min_gap > 0) may avoid it",
+                    traj,
+                    t_good,
+                ) from exc
+            c, a = c_new, a_new
+            prev, h_prev = k1, h
+            t = float(t_end) if step == n_steps - 1 else t + h
             if (step + 1) % save_every == 0 or step == n_steps - 1:
-                ts.append((step + 1) * dt)
+                ts.append(t)
                 cs.append(c.copy())
                 as_.append(a.copy())
             if checkpoint and (step + 1) % checkpoint_every == 0:
                 snapshot().save_npz(checkpoint)
             if callable(progress):
-                progress((step + 1) * dt, t_end)
+                progress(t, t_end)
             elif progress and time.perf_counter() - last > 5.0:
                 last = time.perf_counter()
                 print(
-                    f"  sd.simulate: t = {(step + 1) * dt:.4g} / {t_end:.4g} "
+                    f"  sd.simulate: t = {t:.4g} / {t_end:.4g} "
                     f"({time.perf_counter() - t0:.1f} s)",
                     file=sys.stderr,
                     flush=True,

@@ -24,7 +24,7 @@ from sd.assembly import add_pair_blocks, pair_locations, position_map
 from sd.linalg import blas_threads, spd_factor_solve, spd_inverse, spd_solve
 from sd.mobility import BASIS, grand_mobility
 from sd.rigid import active_index, component_index, constraint_matrix
-from sd.system import System
+from sd.system import System, as_bool
 
 __all__ = [
     "State",
@@ -54,12 +54,6 @@ class State:
     positions: np.ndarray  # (N, 3) sphere centres
     stresslet: np.ndarray  # (N, 3, 3)
     body_velocity_3d: np.ndarray | None = None  # (n_bodies, 6) when monolayer=False
-
-
-def _check_switch(name: str, value: object) -> bool:
-    if not isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"{name} must be True or False, got {value!r}")
-    return bool(value)
 
 
 def far_field_mobility(system: System, x: np.ndarray) -> np.ndarray:
@@ -172,6 +166,9 @@ def solve_configuration(
         raise ValueError(
             f"route must be 'auto', 'factor', 'schur' or 'inverse', got {route!r}"
         )
+    # overlapping bodies have no Stokes solution: refuse rather than evaluate the
+    # lubrication functions at the floor (raises sd.OverlapError, a ValueError)
+    system.check_overlaps(centers, angles)
     x = system.sphere_positions(centers, angles)
     n = x.shape[0]
     mono = system.monolayer
@@ -285,5 +282,5 @@ def solve(system: System, lubrication: bool = True) -> State:
     """
     if not isinstance(system, System):
         raise ValueError(f"system must be an sd.System, got {type(system).__name__}")
-    lubrication = _check_switch("lubrication", lubrication)
+    lubrication = as_bool("lubrication", lubrication)
     return solve_configuration(system, system.body_centers(), system.body_angles(), lubrication)

@@ -14,11 +14,11 @@ Every configuration object is validated on construction; bad input raises a
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-__all__ = ["Fiber", "Sphere", "SimpleShear", "Box", "System"]
+__all__ = ["Fiber", "Sphere", "SimpleShear", "Box", "System", "OverlapError"]
 
 
 def _finite(name: str, value: float) -> float:
@@ -151,17 +151,44 @@ class Box:
         return self.lx * self.ly * self.lz
 
 
-@dataclass
+class OverlapError(ValueError):
+    """Two bodies (or a body and a wall) overlap: names them and the centre distance.
+
+    ``bodies`` (i, j) are body indices (fibers first, then free spheres), ``spheres``
+    the sphere indices, ``distance`` the centre distance (units of a).
+    """
+
+    def __init__(self, message: str, bodies: tuple[int, int], spheres: tuple[int, int],
+                 distance: float) -> None:
+        super().__init__(message)
+        self.bodies = bodies
+        self.spheres = spheres
+        self.distance = distance
+
+
+def as_bool(name: str, value: object) -> bool:
+    """``value`` as a bool; anything but True/False (e.g. "no", 0) is a ``ValueError``."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ValueError(f"{name} must be True or False, got {value!r}")
+    return bool(value)
+
+
+@dataclass(frozen=True)
 class System:
     """Everything the solver needs: bodies, imposed flow, optional periodic box.
 
     ``fibers`` and ``spheres`` are the mobile rigid bodies (a free sphere is a
     one-sphere body that may spin).  ``box=None`` means unbounded fluid.
+    ``flow`` is the imposed simple shear; its default is ``SimpleShear(1.0)`` in
+    unbounded fluid and no flow (rate 0) in a periodic box, where a non-zero
+    shear is refused: u∞ = γ̇ y is not periodic, and a sheared periodic cell needs
+    Lees–Edwards boundary conditions, which sd does not have yet.  In a box, body
+    centres are wrapped into [0, L) (a fiber as a whole, by its centroid).
     ``monolayer=True`` (the paper's setting) solves only the in-plane set
     (Ux, Uy, Ωz and the z-even stresslet components); ``False`` solves the full
     3D problem for the same planar configuration (used to verify the reduction).
-    ``min_gap`` is the smallest surface gap allowed between spheres of different
-    bodies (negative = overlap is refused).
+    ``min_gap`` (≥ 0) is the smallest surface gap allowed between spheres of
+    different bodies.
 
     Lubrication (``sd.solve(..., lubrication=True)``): pairs with centre distance
     below ``lubrication_cutoff`` (default 4.5a) get the exact two-sphere correction
@@ -173,11 +200,15 @@ class System:
     benchmark case).  The default cut-off is not 4a because second neighbours of a
     touching chain sit at exactly 4a: round-off would keep some of those pairs and
     drop others, breaking the fiber's fore–aft symmetry.
+
+    A ``System`` is immutable (frozen; ``fibers`` and ``spheres`` are tuples), so
+    what the solver sees is always what was validated; build a new one (e.g. with
+    :func:`dataclasses.replace`) to change it.
     """
 
-    fibers: list[Fiber] = field(default_factory=list)
-    spheres: list[Sphere] = field(default_factory=list)
-    flow: SimpleShear = field(default_factory=SimpleShear)
+    fibers: tuple[Fiber, ...] = ()
+    spheres: tuple[Sphere, ...] = ()
+    flow: SimpleShear | None = None
     box: Box | None = None
     monolayer: bool = True
     min_gap: float = 0.0
@@ -185,8 +216,12 @@ class System:
     lubrication_floor: float = 1e-6
 
     def __post_init__(self) -> None:
-        self.fibers = list(self.fibers)
-        self.spheres = list(self.spheres)
+        setf = object.__setattr__
+        try:
+            setf(self, "fibers", tuple(self.fibers))
+            setf(self, "spheres", tuple(self.spheres))
+        except TypeError:
+            raise ValueError("System.fibers and System.spheres must be sequences") from None
         for i, f in enumerate(self.fibers):
             if not isinstance(f, Fiber):
                 raise ValueError(f"System.fibers[{i}] must be an sd.Fiber, got {type(f).__name__}")
@@ -195,25 +230,65 @@ class System:
                 raise ValueError(
                     f"System.spheres[{i}] must be an sd.Sphere, got {type(s).__name__}"
                 )
-        if not isinstance(self.flow, SimpleShear):
-            raise ValueError(f"System.flow must be an sd.SimpleShear, got {self.flow!r}")
         if self.box is not None and not isinstance(self.box, Box):
             raise ValueError(f"System.box must be an sd.Box or None, got {self.box!r}")
+        if self.flow is None:
+            setf(self, "flow", SimpleShear(0.0 if self.box is not None else 1.0))
+        if not isinstance(self.flow, SimpleShear):
+            raise ValueError(f"System.flow must be an sd.SimpleShear or None, got {self.flow!r}")
+        if self.box is not None and self.flow.rate != 0.0:
+            raise ValueError(
+                f"System.flow: a periodic Box takes no shear (got rate {self.flow.rate!r}): "
+                "u = rate*y is not periodic and Lees-Edwards cells are not implemented; "
+                "leave flow unset (no flow) or drop the box for unbounded shear"
+            )
+        setf(self, "monolayer", as_bool("System.monolayer", self.monolayer))
         if self.n_bodies == 0:
             raise ValueError("System needs at least one fiber or sphere (fibers=[], spheres=[])")
-        self.min_gap = _finite("System.min_gap", self.min_gap)
-        self.lubrication_cutoff = _finite("System.lubrication_cutoff", self.lubrication_cutoff)
-        if self.lubrication_cutoff <= 2.0:
+        min_gap = _finite("System.min_gap", self.min_gap)
+        if min_gap < 0.0:
+            raise ValueError(f"System.min_gap must be >= 0 (no overlap), got {self.min_gap!r}")
+        setf(self, "min_gap", min_gap)
+        cutoff = _finite("System.lubrication_cutoff", self.lubrication_cutoff)
+        if cutoff <= 2.0:
             raise ValueError(
-                f"System.lubrication_cutoff must be > 2 (a centre distance), got "
-                f"{self.lubrication_cutoff!r}"
+                f"System.lubrication_cutoff must be > 2 (a centre distance), got {cutoff!r}"
             )
-        self.lubrication_floor = _finite("System.lubrication_floor", self.lubrication_floor)
-        if not 0.0 < self.lubrication_floor < 1.0:
-            raise ValueError(
-                f"System.lubrication_floor must be in (0, 1), got {self.lubrication_floor!r}"
-            )
+        setf(self, "lubrication_cutoff", cutoff)
+        floor = _finite("System.lubrication_floor", self.lubrication_floor)
+        if not 0.0 < floor < 1.0:
+            raise ValueError(f"System.lubrication_floor must be in (0, 1), got {floor!r}")
+        setf(self, "lubrication_floor", floor)
+        if self.box is not None:
+            self._check_box()
         self.check_overlaps(self.body_centers(), self.body_angles())
+
+    def _check_box(self) -> None:
+        """Bodies fit the periodic cell; the cut-off sees one image; centres wrapped."""
+        L = self.box.lengths
+        for i, f in enumerate(self.fibers):
+            length = (f.n_spheres - 1) * f.spacing + 2.0
+            if length > min(L[0], L[1]):
+                raise ValueError(
+                    f"System.fibers[{i}]: a fiber of length {length:g} does not fit the periodic "
+                    f"box (lx, ly) = ({L[0]:g}, {L[1]:g}): it would overlap its own image "
+                    "when it turns; use a box with lx, ly >= the fiber length"
+                )
+        if self.lubrication_cutoff >= 0.5 * L.min():
+            raise ValueError(
+                f"System.lubrication_cutoff = {self.lubrication_cutoff:g} must be < half the "
+                f"smallest box length ({0.5 * L.min():g}): pairs would need more than the "
+                "nearest image; enlarge the box or lower the cut-off"
+            )
+        Lxy = L[:2]
+        fibers = tuple(
+            replace(f, center=tuple(np.mod(f.center, Lxy).tolist())) for f in self.fibers
+        )
+        spheres = tuple(
+            replace(s, center=tuple(np.mod(s.center, Lxy).tolist())) for s in self.spheres
+        )
+        object.__setattr__(self, "fibers", fibers)
+        object.__setattr__(self, "spheres", spheres)
 
     # -- bodies ---------------------------------------------------------------
     @property
@@ -268,22 +343,42 @@ class System:
         return out
 
     def check_overlaps(self, centers: np.ndarray, angles: np.ndarray) -> None:
-        """Raise ``ValueError`` if spheres of different bodies overlap (gap < min_gap)."""
-        x = self.sphere_positions(centers, angles)
-        body = self.body_of_sphere()
+        """Raise :class:`OverlapError` if spheres of different bodies overlap (gap < min_gap).
+
+        Uses the minimum image in a periodic box.  Pairs are found with a k-d tree,
+        so the check costs O(N log N) and is run by every solve.
+        """
+        from scipy.spatial import cKDTree
+
+        x = self.sphere_positions(centers, angles)[:, :2]
+        if not np.all(np.isfinite(x)):
+            raise ValueError("body centres/angles must be finite (got NaN or inf)")
         if x.shape[0] < 2:
             return
-        d = x[:, None, :2] - x[None, :, :2]
+        body = self.body_of_sphere()
+        reach = 2.0 + self.min_gap - 1e-12
         if self.box is not None:
             L = self.box.lengths[:2]
+            tree = cKDTree(np.mod(x, L), boxsize=L)
+        else:
+            tree = cKDTree(x)
+        pairs = tree.query_pairs(reach, output_type="ndarray")
+        if len(pairs) == 0:
+            return
+        pairs = pairs[body[pairs[:, 0]] != body[pairs[:, 1]]]
+        if len(pairs) == 0:
+            return
+        d = x[pairs[:, 1]] - x[pairs[:, 0]]
+        if self.box is not None:
             d -= L * np.round(d / L)
         r = np.sqrt((d**2).sum(-1))
-        other = body[:, None] != body[None, :]
-        bad = other & (r - 2.0 < self.min_gap - 1e-12)
-        if bad.any():
-            i, j = np.argwhere(bad)[0]
-            raise ValueError(
-                f"spheres {i} (body {body[i]}) and {j} (body {body[j]}) overlap: centre "
-                f"distance {r[i, j]:.6g} < {2.0 + self.min_gap:.6g} (2a + System.min_gap); "
-                "move the fibers/spheres apart"
-            )
+        k = int(np.argmin(r))
+        i, j = (int(v) for v in pairs[k])
+        raise OverlapError(
+            f"spheres {i} (body {body[i]}) and {j} (body {body[j]}) overlap: centre "
+            f"distance {r[k]:.6g} < {2.0 + self.min_gap:.6g} (2a + System.min_gap); "
+            "move the fibers/spheres apart",
+            bodies=(int(body[i]), int(body[j])),
+            spheres=(i, j),
+            distance=float(r[k]),
+        )

@@ -97,7 +97,7 @@ def _periodic_monolayer(n: int, phi: float, rng: np.random.Generator) -> sd.Syst
                                                                                  jitter)))
                for x, y in pts]
     box = sd.Box(L, L, max(L / 4, 10.0))
-    return sd.System(spheres=spheres, flow=sd.SimpleShear(1.0), box=box)
+    return sd.System(spheres=spheres, box=box)
 
 
 def _periodic_fibers(n: int, phi: float, rng: np.random.Generator) -> sd.System:
@@ -112,7 +112,7 @@ def _periodic_fibers(n: int, phi: float, rng: np.random.Generator) -> sd.System:
         for i in range(mx) for j in range(my)
     ][:nf]
     box = sd.Box(mx * cell_x, my * cell_y, 10.0)
-    return sd.System(fibers=fibers, flow=sd.SimpleShear(1.0), box=box)
+    return sd.System(fibers=fibers, box=box)
 
 
 _COLD_SCRIPT = """
