@@ -15,6 +15,7 @@ small dense solve.  All hydrodynamic matrices are in the active component set
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 import scipy.linalg as sla
@@ -24,7 +25,8 @@ from sd.assembly import add_pair_blocks, pair_locations, position_map
 from sd.linalg import blas_threads, spd_factor_solve, spd_inverse, spd_solve
 from sd.mobility import BASIS, grand_mobility
 from sd.rigid import active_index, component_index, constraint_matrix
-from sd.system import System, as_bool
+from sd.system import Sphere, System, as_bool
+from sd.walls import Walls
 
 __all__ = [
     "State",
@@ -54,36 +56,94 @@ class State:
     positions: np.ndarray  # (N, 3) sphere centres
     stresslet: np.ndarray  # (N, 3, 3)
     body_velocity_3d: np.ndarray | None = None  # (n_bodies, 6) when monolayer=False
+    #: walls only: hydrodynamic force (Fx, Fy) the fluid exerts on the lower / upper wall
+    wall_force: np.ndarray | None = None  # (2, 2)
+    #: walls only: torque Tz on each wall about the point of its plane below/above the
+    #: mean centroid x of the mobile bodies (CONVENTIONS.md)
+    wall_torque: np.ndarray | None = None  # (2,)
+    #: walls only: eta_r = sigma_xy / sigma_xy(particle-free cell), sigma_xy = F_x^W / A_W
+    viscosity: float | None = None
+    #: walls only: eta_r from the particle stresslets (volume-average stress theorem)
+    viscosity_stresslet: float | None = None
+    #: walls only: the wall-sphere centres used (2 n_per_wall, 3)
+    wall_positions: np.ndarray | None = None
 
 
 def far_field_mobility(system: System, x: np.ndarray) -> np.ndarray:
-    """M∞ in the active component set (kinematic rows first, then E): unbounded or Ewald."""
+    """M∞ in the active component set (kinematic rows first, then E): unbounded or Ewald.
+
+    ``x`` holds every sphere of the Ewald cell (with walls: the wall spheres too).
+    """
     idx = active_index(x.shape[0], system.monolayer)
-    if system.box is None:
+    if system.cell is None:
         return grand_mobility(x, components=idx)
     from sd.ewald import ewald_mobility  # periodic far field (Beenakker 1986)
 
-    M = ewald_mobility(x, system.box.lengths, components="monolayer" if system.monolayer else None)
+    M = ewald_mobility(x, system.cell, components="monolayer" if system.monolayer else None)
     return M if system.monolayer else M[np.ix_(idx, idx)]
 
 
-def lubrication_terms(system: System, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Pair corrections R2B − R2B∞ in the active set.
+def lubrication_terms(
+    system: System, x: np.ndarray, n_mobile: int | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Near-field corrections in the active set: pairs R2B − R2B∞ and sphere–wall terms.
 
-    Returns (loc, blocks): loc (npairs, 22) the active rows of each pair's
-    [F1,F2,T1,T2,S1,S2] entries (−1: not in the set), blocks (npairs, 22, 22).
+    ``x`` all spheres; the first ``n_mobile`` (default all) are the mobile ones.
+    Returns (loc, blocks, f_couette): loc (m, 22) the active rows of each term's
+    [F1,F2,T1,T2,S1,S2] entries (−1: not in the set), blocks (m, 22, 22), and the
+    force vector −Σ L_wall v_c of the sphere–wall terms taken relative to the
+    Couette flow (zero without walls).  With walls, only pairs of mobile spheres are
+    lubricated (the wall is a plane for lubrication, :mod:`sd.walls`), and the
+    lubrication search is periodic in x and y only: z-images (at ≥ Lz) are left to
+    the far field, a documented rule for cells with Lz < 2 cut-offs.
     """
     from sd.lubrication import lubrication_pairs
 
     n = x.shape[0]
+    nm = n if n_mobile is None else n_mobile
+    where = position_map(11 * n, active_index(n, system.monolayer))
+    cell = system.cell
+    if cell is not None and system.walls is not None:
+        cell = np.array([cell[0], cell[1], 1e9])  # no z-images in the pair search
     pairs, blocks = lubrication_pairs(
-        x,
+        x[:nm],
         cutoff=system.lubrication_cutoff,
         min_gap=system.lubrication_floor,
-        box=None if system.box is None else system.box.lengths,
+        box=cell,
     )
-    where = position_map(11 * n, active_index(n, system.monolayer))
-    return pair_locations(pairs, n, where), blocks
+    loc = pair_locations(pairs, n, where)
+    na = int(where.max()) + 1
+    if system.walls is None:
+        return loc, blocks, np.zeros(na)
+    from sd.walls import wall_lubrication
+
+    walls = system.walls
+    idx, wb, _ = wall_lubrication(x[:nm, 1], walls, system.lubrication_floor)
+    if idx.size:
+        # each sphere–wall block as a "pair" whose second sphere is absent (rows -1)
+        wloc = np.full((idx.size, 22), -1, dtype=np.int64)
+        wloc[:, [0, 1, 8]] = np.stack(
+            [where[3 * idx], where[3 * idx + 1], where[3 * n + 3 * idx + 2]], axis=1)
+        wblk = np.zeros((idx.size, 22, 22))
+        sel = np.ix_([0, 1, 8], [0, 1, 8])
+        wblk[:, sel[0], sel[1]] = wb
+        loc, blocks = np.vstack([loc, wloc]), np.concatenate([blocks, wblk])
+    if len(loc) == 0:
+        return loc, blocks, np.zeros(na)
+    # Near-field terms act on the motion relative to the local undisturbed flow, which
+    # between the walls is the Couette flow (u_c(y), Ω_c = −γ̇/2, E_c), not the cell
+    # frame's zero: f = L (v − v_c), with v_c = [u_c | Ω_c | +e_c] in the generalised
+    # layout [U − u∞ | Ω − Ω∞ | −E∞] (u∞ = 0 in the cell frame).
+    full = np.zeros(11 * n)
+    full[0 : 3 * nm : 3] = walls.couette(x[:nm, 1])
+    full[3 * n + 2 : 3 * n + 3 * nm : 3] = -0.5 * walls.shear_rate
+    e_c = np.einsum("mij,ij->m", BASIS, walls.shear_rate * 0.5 * np.array(
+        [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]]))
+    full[6 * n : 6 * n + 5 * nm] = np.tile(e_c, nm)
+    v_c = full[active_index(n, system.monolayer)]
+    f_c = -(_lubrication_sparse(loc, blocks, na) @ v_c)
+    return loc, blocks, f_c
+
 
 
 def _schur_route(
@@ -94,8 +154,9 @@ def _schur_route(
     F_ext: np.ndarray,
     loc: np.ndarray,
     blocks: np.ndarray | None,
+    f_c: np.ndarray,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Body velocities q and forces f = R(Pq + w) through the Schur complement of M∞.
+    """Body velocities q and forces f = R(Pq + w) + f_c through the Schur complement of M∞.
 
     With M = [[Mkk, Mke], [Mek, Mee]] (kinematic, strain rows), Z = Mee⁻¹ Mek and
     S = Mkk − Mke Z, the kinematic block of M⁻¹ is S⁻¹; the strain rows of f follow
@@ -120,6 +181,7 @@ def _schur_route(
     Rw_k = Rkk_ff @ (w_k - Z.T @ w_e)
     if L is not None:
         Rw_k += (L @ w)[:nk]
+    Rw_k += f_c[:nk]
     RPk = np.asarray((Pk.T @ Rkk).T)  # Rkk symmetric
     A = np.asarray(Pk.T @ RPk)
     q = spd_solve(0.5 * (A + A.T), F_ext - Pk.T @ Rw_k)
@@ -130,7 +192,7 @@ def _schur_route(
     f = np.concatenate([f_k, f_e])
     if L is not None:
         f += L @ v
-    return q, f
+    return q, f + f_c
 
 
 def _lubrication_sparse(loc: np.ndarray, blocks: np.ndarray, size: int) -> sps.csr_matrix:
@@ -144,7 +206,7 @@ def grand_resistance(system: System, x: np.ndarray, lubrication: bool) -> np.nda
     """Grand resistance R = M∞⁻¹ (+ Σ(R2B − R2B∞)) in the active component set."""
     R = spd_inverse(far_field_mobility(system, x))
     if lubrication:
-        loc, blocks = lubrication_terms(system, x)
+        loc, blocks, _ = lubrication_terms(system, x, system.n_spheres)
         if len(loc):
             add_pair_blocks(R, loc, blocks)
     return R
@@ -156,9 +218,11 @@ def solve_configuration(
     angles: np.ndarray,
     lubrication: bool = False,
     route: str = "auto",
+    t: float = 0.0,
 ) -> State:
     """Solve the force/torque balance of every body at the given centres and angles.
 
+    ``t`` is the time, which places the moving wall spheres (walls only).
     ``route`` picks the dense algebra ("factor", "schur", "inverse"; "auto" by
     cost, see :func:`_solve_at`); all give the same result to round-off.
     """
@@ -174,8 +238,9 @@ def solve_configuration(
     mono = system.monolayer
     body = system.body_of_sphere()
     # one BLAS threading decision for the whole solve (see sd.linalg)
-    with blas_threads((6 if mono else 11) * n):
-        return _solve_at(system, x, centers, body, lubrication, route)
+    with blas_threads((6 if mono else 11) * (n + (0 if system.walls is None else
+                                                   2 * system.walls.n_per_wall))):
+        return _solve_at(system, x, centers, body, lubrication, route, float(t))
 
 
 def _solve_at(
@@ -185,6 +250,7 @@ def _solve_at(
     body: np.ndarray,
     lubrication: bool,
     route: str,
+    t: float = 0.0,
 ) -> State:
     """Body balance Pᵀ R (P q + w) = F_ext with v = P q + w the generalised velocity.
 
@@ -193,10 +259,23 @@ def _solve_at(
     and k+1 solves (n³/3 + 2n²k flops), otherwise the Schur complement of the
     strain block (:func:`_schur_route`); the explicit inverse (n³) is kept as a
     check. The lubrication part L is added as a sparse product or scattered.
+
+    Walls (paper eqs 4–6): the wall spheres are appended after the mobile ones as two
+    rigid bodies with prescribed velocity; their kinematics enter w, and their forces
+    follow from f.
     """
-    n = x.shape[0]
+    n_m = x.shape[0]
     nb = system.n_bodies
     mono = system.monolayer
+    walls = system.walls
+    if walls is not None:
+        x_ref = float(np.mean(centers[:, 0]))
+        xw = walls.wall_positions(t, x_ref)
+        x = np.vstack([x, xw])
+        nw = walls.n_per_wall
+        body = np.concatenate([body, np.full(nw, nb), np.full(nw, nb + 1)])
+        centers = np.vstack([centers[:, :2], [[x_ref, 0.0], [x_ref, walls.gap]]])
+    n = x.shape[0]
     kin, strain = component_index(n, mono)
     nk = kin.size
     M = far_field_mobility(system, x)
@@ -209,6 +288,11 @@ def _solve_at(
     full[6 * n :] = np.tile(np.einsum("mij,ij->m", BASIS, flow.strain), n)
     w = -full[active_index(n, mono)]
     S = constraint_matrix(x, body, centers, mono)
+    S_wall = None
+    if walls is not None:
+        S_wall = S[:, 3 * nb :]
+        S = S[:, : 3 * nb]
+        w[:nk] += S_wall @ walls.wall_velocities().ravel()
     k = S.shape[1]
     # small systems: dense P (scipy.sparse's per-call overhead dominates below ~2000 rows)
     small = na <= 2000
@@ -225,11 +309,14 @@ def _solve_at(
         F_ext[:, 0:2] = loads[:, 0:2]
         F_ext[:, 5] = loads[:, 2]
         F_ext = F_ext.ravel()
-    loc, blocks = lubrication_terms(system, x) if lubrication else (np.zeros((0, 22)), None)
+    if lubrication:
+        loc, blocks, f_c = lubrication_terms(system, x, n_m)
+    else:
+        loc, blocks, f_c = np.zeros((0, 22)), None, np.zeros(na)
     if route == "auto":
         route = "factor" if 3 * (k + 1) < na else "schur"
     if route == "schur":
-        q, f = _schur_route(M, nk, P, w, F_ext, loc, blocks)
+        q, f = _schur_route(M, nk, P, w, F_ext, loc, blocks, f_c)
     else:
         if route == "factor":
             rhs_mat = np.column_stack([P if small else P.toarray(), w])
@@ -245,7 +332,7 @@ def _solve_at(
             if len(loc):
                 add_pair_blocks(R, loc, blocks)
             Y = np.column_stack([np.asarray((P.T @ R).T), R @ w])  # R symmetric
-        YP, Yw = Y[:, :k], Y[:, k]
+        YP, Yw = Y[:, :k], Y[:, k] + f_c
         A = np.asarray(P.T @ YP)
         q = spd_solve(0.5 * (A + A.T), F_ext - P.T @ Yw)
         # forces/stresslets exerted on the fluid; the stresslet on the particles is minus that
@@ -261,17 +348,64 @@ def _solve_at(
         q6 = q.reshape(nb, 6)
         bv, bw = q6[:, :2], q6[:, 5]
     nf = len(system.fibers)
-    return State(
+    state = State(
         fiber_velocity=bv[:nf].copy(),
         fiber_omega=bw[:nf].copy(),
         sphere_velocity=bv[nf:].copy(),
         sphere_omega=bw[nf:].copy(),
         body_velocity=bv.copy(),
         body_omega=bw.copy(),
-        positions=x,
-        stresslet=stresslet,
+        positions=x[:n_m],
+        stresslet=stresslet[:n_m],
         body_velocity_3d=q6,
     )
+    if walls is not None:
+        # hydrodynamic force/torque ON each wall = minus what the wall exerts on the fluid
+        on_wall = -np.asarray(S_wall.T @ f[:nk]).reshape(2, 3)
+        state.wall_force = on_wall[:, :2].copy()
+        state.wall_torque = on_wall[:, 2].copy()
+        state.wall_positions = xw
+        stress = wall_shear_stress(walls, state.wall_force)
+        state.viscosity = stress / empty_cell_stress(walls, t)
+        # volume-average stress theorem: sigma_xy = mu gamma_dot + (1/V) sum S_xy (exerted on
+        # the fluid by the mobile particles), V = H Lx Lz the volume between the planes
+        s_xy = -float(stresslet[:n_m, 0, 1].sum())
+        state.viscosity_stresslet = 1.0 + s_xy / (
+            walls.gap * walls.area * walls.shear_rate)
+    return state
+
+
+def wall_shear_stress(walls: Walls, wall_force: np.ndarray) -> float:
+    """σ_xy = F_x^W / A_W (paper eq 9), the mean of both walls (lower pushed +x, upper −x)."""
+    return float(0.5 * (wall_force[0, 0] - wall_force[1, 0]) / walls.area)
+
+
+@lru_cache(maxsize=256)
+def _empty_cell_stress(walls: Walls, offset: float) -> float:
+    x = walls.wall_positions(0.0)
+    n = walls.n_per_wall
+    x[n:, 0] += offset  # only the relative shift of the two rows matters (periodic in x)
+    system = System(spheres=[Sphere((0.5 * walls.length, 0.5 * walls.gap))], walls=walls)
+    M = far_field_mobility(system, x)
+    body = np.repeat([0, 1], n)
+    centers = np.array([[0.5 * walls.length, 0.0], [0.5 * walls.length, walls.gap]])
+    S = constraint_matrix(x, body, centers, True)
+    nk = S.shape[0]
+    w = np.zeros(M.shape[0])
+    w[:nk] = S @ walls.wall_velocities().ravel()
+    f = spd_factor_solve(M, w[:, None])[:, 0]
+    on_wall = -np.asarray(S.T @ f[:nk]).reshape(2, 3)
+    return wall_shear_stress(walls, on_wall[:, :2])
+
+
+def empty_cell_stress(walls: Walls, t: float = 0.0) -> float:
+    """σ_xy of the same cell without particles at time t (its rows' relative offset).
+
+    The two rows slide past each other at 2U, so the particle-free stress is periodic
+    in t with period spacing/(2U); it normalises η_r so that the empty cell gives 1.
+    """
+    offset = float(np.mod(2.0 * walls.speed * t, walls.spacing))
+    return _empty_cell_stress(walls, round(offset, 12))
 
 
 def solve(system: System, lubrication: bool = True) -> State:

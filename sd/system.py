@@ -18,6 +18,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from sd.walls import Walls
+
 __all__ = ["Fiber", "Sphere", "SimpleShear", "Box", "System", "OverlapError"]
 
 
@@ -210,6 +212,7 @@ class System:
     spheres: tuple[Sphere, ...] = ()
     flow: SimpleShear | None = None
     box: Box | None = None
+    walls: Walls | None = None
     monolayer: bool = True
     min_gap: float = 0.0
     lubrication_cutoff: float = 4.5
@@ -232,6 +235,19 @@ class System:
                 )
         if self.box is not None and not isinstance(self.box, Box):
             raise ValueError(f"System.box must be an sd.Box or None, got {self.box!r}")
+        if self.walls is not None:
+            if not isinstance(self.walls, Walls):
+                raise ValueError(f"System.walls must be an sd.Walls or None, got {self.walls!r}")
+            if self.box is not None:
+                raise ValueError("System.walls and System.box exclude each other: the walls "
+                                 "define their own periodic cell (Walls.length, depth)")
+            if self.flow is not None:
+                raise ValueError("System.flow must be left unset with walls: the walls drive "
+                                 "the flow (gamma_dot = 2 Walls.speed / Walls.gap)")
+            if not self.monolayer:
+                raise ValueError("System.monolayer must be True with walls (the paper's "
+                                 "monolayer cell)")
+            setf(self, "flow", SimpleShear(0.0))
         if self.flow is None:
             setf(self, "flow", SimpleShear(0.0 if self.box is not None else 1.0))
         if not isinstance(self.flow, SimpleShear):
@@ -261,6 +277,8 @@ class System:
         setf(self, "lubrication_floor", floor)
         if self.box is not None:
             self._check_box()
+        if self.walls is not None:
+            self._check_walls()
         self.check_overlaps(self.body_centers(), self.body_angles())
 
     def _check_box(self) -> None:
@@ -289,6 +307,45 @@ class System:
         )
         object.__setattr__(self, "fibers", fibers)
         object.__setattr__(self, "spheres", spheres)
+
+    def _check_walls(self) -> None:
+        """Bodies fit the wall cell: inside the gap, shorter than Lx."""
+        w = self.walls
+        for i, f in enumerate(self.fibers):
+            length = (f.n_spheres - 1) * f.spacing + 2.0
+            if length > w.length:
+                raise ValueError(
+                    f"System.fibers[{i}]: a fiber of length {length:g} is longer than the cell "
+                    f"(Walls.length = {w.length:g}); it would overlap its own periodic image"
+                )
+            if length > w.gap:
+                import warnings
+
+                warnings.warn(
+                    f"System.fibers[{i}] (length {length:g}) cannot turn in the gap "
+                    f"H = {w.gap:g}: it will stop against a wall",
+                    stacklevel=3,
+                )
+        for i, b in enumerate(list(self.fibers) + list(self.spheres)):
+            if not 0.0 < b.center[1] < w.gap:
+                raise ValueError(
+                    f"body {i} has its centroid at y = {b.center[1]:g}, outside the gap "
+                    f"0 < y < {w.gap:g} (Walls.gap)"
+                )
+        if self.lubrication_cutoff >= 0.5 * min(w.length, w.cell[1]):
+            raise ValueError(
+                f"System.lubrication_cutoff = {self.lubrication_cutoff:g} must be < half the "
+                f"cell length and height ({0.5 * min(w.length, w.cell[1]):g})"
+            )
+
+    @property
+    def cell(self) -> np.ndarray | None:
+        """The periodic cell (Lx, Ly, Lz) of the Ewald sums: the box, the walls' cell, or None."""
+        if self.box is not None:
+            return self.box.lengths
+        if self.walls is not None:
+            return self.walls.cell
+        return None
 
     # -- bodies ---------------------------------------------------------------
     @property
@@ -353,12 +410,23 @@ class System:
         x = self.sphere_positions(centers, angles)[:, :2]
         if not np.all(np.isfinite(x)):
             raise ValueError("body centres/angles must be finite (got NaN or inf)")
+        if self.walls is not None:
+            try:
+                self.walls.check_inside(x[:, 1], self.min_gap)
+            except ValueError as exc:
+                i = int(np.flatnonzero((x[:, 1] < 1 + self.min_gap - 1e-12)
+                                       | (x[:, 1] > self.walls.gap - 1 - self.min_gap
+                                          + 1e-12))[0])
+                b = int(self.body_of_sphere()[i])
+                raise OverlapError(f"body {b}: {exc}", bodies=(b, -1), spheres=(i, -1),
+                                   distance=float(min(x[i, 1], self.walls.gap - x[i, 1]))
+                                   ) from None
         if x.shape[0] < 2:
             return
         body = self.body_of_sphere()
         reach = 2.0 + self.min_gap - 1e-12
-        if self.box is not None:
-            L = self.box.lengths[:2]
+        if self.cell is not None:
+            L = self.cell[:2]
             tree = cKDTree(np.mod(x, L), boxsize=L)
         else:
             tree = cKDTree(x)
@@ -369,7 +437,7 @@ class System:
         if len(pairs) == 0:
             return
         d = x[pairs[:, 1]] - x[pairs[:, 0]]
-        if self.box is not None:
+        if self.cell is not None:
             d -= L * np.round(d / L)
         r = np.sqrt((d**2).sum(-1))
         k = int(np.argmin(r))
