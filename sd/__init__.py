@@ -6,6 +6,8 @@ Public API (a contract with users and the validation suite)::
     fiber = sd.Fiber(n_spheres=4, center=(0.0, 0.0), angle=np.pi / 2)
     system = sd.System(fibers=[fiber], flow=sd.SimpleShear(rate=1.0))
     state = sd.solve(system)              # state.fiber_velocity, state.fiber_omega
+    cell = sd.System(fibers=[fiber_in_gap], walls=sd.Walls(gap=40.0, speed=1.0))
+    sd.solve(cell).wall_force, .wall_torque, .viscosity   # the paper's wall cell
     traj = sd.simulate(system, t_end=100.0, dt=0.05)
     sd.rotation_period(traj)
 
@@ -25,6 +27,7 @@ from sd.integrate import METHODS, SimulationError, Trajectory, simulate
 from sd.observables import half_turn_times, rotation_period
 from sd.solver import State, solve
 from sd.system import Box, Fiber, OverlapError, SimpleShear, Sphere, System
+from sd.walls import Walls
 
 __version__ = "0.1.0"
 
@@ -39,6 +42,7 @@ __all__ = [
     "State",
     "System",
     "Trajectory",
+    "Walls",
     "half_turn_times",
     "rotation_period",
     "simulate",

@@ -37,6 +37,16 @@ class Trajectory:
     body_omega: np.ndarray  # (nt, n_bodies)
     n_fibers: int
     meta: dict = field(default_factory=dict)
+    #: walls only (else None): hydrodynamic force on the lower/upper wall (nt, 2, 2)
+    wall_force: np.ndarray | None = None
+    #: walls only: torque Tz on each wall (nt, 2), see :class:`sd.State`
+    wall_torque: np.ndarray | None = None
+    #: walls only: relative viscosity from the wall shear force (nt,)
+    viscosity: np.ndarray | None = None
+    #: walls only: relative viscosity from the particle stresslets (nt,)
+    viscosity_stresslet: np.ndarray | None = None
+
+    WALL_FIELDS = ("wall_force", "wall_torque", "viscosity", "viscosity_stresslet")
 
     @property
     def fiber_angle(self) -> np.ndarray:
@@ -63,6 +73,7 @@ class Trajectory:
         import os
 
         tmp = f"{path}.tmp.npz"
+        extra = {k: getattr(self, k) for k in self.WALL_FIELDS if getattr(self, k) is not None}
         np.savez(
             tmp,
             t=self.t,
@@ -70,6 +81,7 @@ class Trajectory:
             body_angle=self.body_angle,
             body_omega=self.body_omega,
             n_fibers=self.n_fibers,
+            **extra,
         )
         os.replace(tmp, path)
 
@@ -77,11 +89,29 @@ class Trajectory:
     def load_npz(cls, path: str) -> Trajectory:
         """Read a trajectory written by :meth:`save_npz`."""
         with np.load(path) as d:
+            extra = {k: d[k] for k in cls.WALL_FIELDS if k in d}
             return cls(t=d["t"], body_center=d["body_center"], body_angle=d["body_angle"],
-                       body_omega=d["body_omega"], n_fibers=int(d["n_fibers"]))
+                       body_omega=d["body_omega"], n_fibers=int(d["n_fibers"]), **extra)
 
     def save_csv(self, path: str) -> None:
-        """Long-format CSV (t, body, kind, x, y, theta, omega) for pandas / spreadsheets."""
+        """Long-format CSV (t, body, kind, x, y, theta, omega) for pandas / spreadsheets.
+
+        With walls, the wall observables go to a second file beside it,
+        ``<path stem>_walls.csv`` (t, Fx/Fy on the lower and upper wall, their Tz,
+        eta_r, eta_r_stresslet), one row per saved time.
+        """
+        if self.wall_force is not None:
+            import os
+
+            stem, _ = os.path.splitext(path)
+            with open(f"{stem}_walls.csv", "w") as fh:
+                fh.write("t,Fx_lower,Fy_lower,Fx_upper,Fy_upper,Tz_lower,Tz_upper,"
+                         "eta_r,eta_r_stresslet\n")
+                for i, t in enumerate(self.t):
+                    f, tq = self.wall_force[i], self.wall_torque[i]
+                    fh.write(f"{t:.10g},{f[0, 0]:.12g},{f[0, 1]:.12g},{f[1, 0]:.12g},"
+                             f"{f[1, 1]:.12g},{tq[0]:.12g},{tq[1]:.12g},"
+                             f"{self.viscosity[i]:.12g},{self.viscosity_stresslet[i]:.12g}\n")
         nb = self.body_center.shape[1]
         with open(path, "w") as fh:
             fh.write("t,body,kind,x,y,theta,omega\n")
@@ -202,15 +232,22 @@ def simulate(
     n_steps = steps.size
     nb = system.n_bodies
 
-    def rhs(c: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        st = solve_configuration(system, c, a, lubrication)
-        if not (np.all(np.isfinite(st.body_velocity)) and np.all(np.isfinite(st.body_omega))):
-            raise FloatingPointError("the solve returned non-finite body velocities")
-        return st.body_velocity, st.body_omega
+    walls = system.walls is not None
+
+    def rhs(c: np.ndarray, a: np.ndarray, t: float) -> tuple[np.ndarray, np.ndarray, dict]:
+        st = solve_configuration(system, c, a, lubrication, t=t)
+        obs = {"omega": st.body_omega}
+        if walls:
+            obs.update(wall_force=st.wall_force, wall_torque=st.wall_torque,
+                       viscosity=st.viscosity, viscosity_stresslet=st.viscosity_stresslet)
+        if not all(np.all(np.isfinite(v)) for v in (st.body_velocity, *obs.values())):
+            raise FloatingPointError("the solve returned non-finite velocities or forces")
+        return st.body_velocity, st.body_omega, obs
 
     c = system.body_centers().copy()
     a = system.body_angles().copy()
-    # saved states; Ω at a saved state is the next step's first stage (ws lags ts by one)
+    # saved states; Ω (and the wall observables) at a saved state come from the next
+    # step's first stage (ws lags ts by one)
     ts, cs, as_, ws = [0.0], [c.copy()], [a.copy()], []
     meta = {"dt": dt, "method": method, "lubrication": lubrication, "interrupted": False}
 
@@ -219,14 +256,21 @@ def simulate(
         n = len(ts)
         if len(om) < n and final_omega:
             try:
-                om.append(rhs(cs[-1], as_[-1])[1].copy())
+                om.append(rhs(cs[-1], as_[-1], ts[-1])[2])
             except Exception:  # the last saved state itself cannot be solved
                 n -= 1
         n = min(n, len(om))
+        extra = {}
+        if walls:
+            shapes = {"wall_force": (2, 2), "wall_torque": (2,), "viscosity": (),
+                      "viscosity_stresslet": ()}
+            extra = {k: np.asarray([o[k] for o in om[:n]], dtype=float).reshape(-1, *shp)
+                     for k, shp in shapes.items()}
         return Trajectory(t=np.asarray(ts[:n]), body_center=np.asarray(cs[:n]),
                           body_angle=np.asarray(as_[:n]),
-                          body_omega=np.asarray(om[:n]).reshape(-1, nb),
-                          n_fibers=len(system.fibers), meta=dict(meta))
+                          body_omega=np.asarray([o["omega"] for o in om[:n]],
+                                                dtype=float).reshape(-1, nb),
+                          n_fibers=len(system.fibers), meta=dict(meta), **extra)
 
     prev: tuple[np.ndarray, np.ndarray] | None = None
     h_prev = float(dt)
@@ -235,9 +279,9 @@ def simulate(
     try:
         for step, h in enumerate(steps):
             try:
-                k1 = rhs(c, a)
+                k1 = rhs(c, a, t)
                 if len(ws) < len(ts):
-                    ws.append(k1[1].copy())
+                    ws.append(k1[2])
                 if method == "euler":
                     c_new, a_new = c + h * k1[0], a + h * k1[1]
                 elif method == "ab2" and prev is not None:
@@ -246,9 +290,9 @@ def simulate(
                     c_new = c + h * (b0 * k1[0] + b1 * prev[0])
                     a_new = a + h * (b0 * k1[1] + b1 * prev[1])
                 else:  # rk4, and the first step of ab2
-                    k2 = rhs(c + 0.5 * h * k1[0], a + 0.5 * h * k1[1])
-                    k3 = rhs(c + 0.5 * h * k2[0], a + 0.5 * h * k2[1])
-                    k4 = rhs(c + h * k3[0], a + h * k3[1])
+                    k2 = rhs(c + 0.5 * h * k1[0], a + 0.5 * h * k1[1], t + 0.5 * h)
+                    k3 = rhs(c + 0.5 * h * k2[0], a + 0.5 * h * k2[1], t + 0.5 * h)
+                    k4 = rhs(c + h * k3[0], a + h * k3[1], t + h)
                     c_new = c + h / 6.0 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
                     a_new = a + h / 6.0 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
                 system.check_overlaps(c_new, a_new)

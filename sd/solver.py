@@ -25,7 +25,7 @@ from sd.assembly import add_pair_blocks, pair_locations, position_map
 from sd.linalg import blas_threads, spd_factor_solve, spd_inverse, spd_solve
 from sd.mobility import BASIS, grand_mobility
 from sd.rigid import active_index, component_index, constraint_matrix
-from sd.system import Sphere, System, as_bool
+from sd.system import System, as_bool
 from sd.walls import Walls
 
 __all__ = [
@@ -35,6 +35,9 @@ __all__ = [
     "lubrication_terms",
     "solve",
     "solve_configuration",
+    "empty_cell_stress",
+    "empty_cell_torque",
+    "wall_shear_stress",
 ]
 
 
@@ -58,8 +61,10 @@ class State:
     body_velocity_3d: np.ndarray | None = None  # (n_bodies, 6) when monolayer=False
     #: walls only: hydrodynamic force (Fx, Fy) the fluid exerts on the lower / upper wall
     wall_force: np.ndarray | None = None  # (2, 2)
-    #: walls only: torque Tz on each wall about the point of its plane below/above the
-    #: mean centroid x of the mobile bodies (CONVENTIONS.md)
+    #: walls only: hydrodynamic torque Tz on each wall about the point of its row's centre
+    #: line (y = −1, y = H + 1) below/above the mean centroid x of the mobile bodies
+    #: (CONVENTIONS.md); it includes the particle-free cell's background (wall spheres
+    #: held against rotation), :func:`empty_cell_torque`
     wall_torque: np.ndarray | None = None  # (2,)
     #: walls only: eta_r = sigma_xy / sigma_xy(particle-free cell), sigma_xy = F_x^W / A_W
     viscosity: float | None = None
@@ -269,12 +274,12 @@ def _solve_at(
     mono = system.monolayer
     walls = system.walls
     if walls is not None:
-        x_ref = float(np.mean(centers[:, 0]))
+        x_ref = float(np.mean(centers[:, 0])) if nb else 0.5 * walls.length
         xw = walls.wall_positions(t, x_ref)
         x = np.vstack([x, xw])
         nw = walls.n_per_wall
         body = np.concatenate([body, np.full(nw, nb), np.full(nw, nb + 1)])
-        centers = np.vstack([centers[:, :2], [[x_ref, 0.0], [x_ref, walls.gap]]])
+        centers = np.vstack([centers[:, :2], [[x_ref, -1.0], [x_ref, walls.gap + 1.0]]])
     n = x.shape[0]
     kin, strain = component_index(n, mono)
     nk = kin.size
@@ -334,7 +339,7 @@ def _solve_at(
             Y = np.column_stack([np.asarray((P.T @ R).T), R @ w])  # R symmetric
         YP, Yw = Y[:, :k], Y[:, k] + f_c
         A = np.asarray(P.T @ YP)
-        q = spd_solve(0.5 * (A + A.T), F_ext - P.T @ Yw)
+        q = spd_solve(0.5 * (A + A.T), F_ext - P.T @ Yw) if k else np.zeros(0)
         # forces/stresslets exerted on the fluid; the stresslet on the particles is minus that
         f = YP @ q + Yw
     f_e = f[nk:]
@@ -381,21 +386,28 @@ def wall_shear_stress(walls: Walls, wall_force: np.ndarray) -> float:
 
 
 @lru_cache(maxsize=256)
-def _empty_cell_stress(walls: Walls, offset: float) -> float:
+def _empty_cell(walls: Walls, offset: float) -> tuple[float, tuple[float, float]]:
+    """(σ_xy, wall torques) of the particle-free cell, upper row shifted by ``offset``."""
     x = walls.wall_positions(0.0)
     n = walls.n_per_wall
     x[n:, 0] += offset  # only the relative shift of the two rows matters (periodic in x)
-    system = System(spheres=[Sphere((0.5 * walls.length, 0.5 * walls.gap))], walls=walls)
+    system = System(walls=walls)
     M = far_field_mobility(system, x)
     body = np.repeat([0, 1], n)
-    centers = np.array([[0.5 * walls.length, 0.0], [0.5 * walls.length, walls.gap]])
+    xr = 0.5 * walls.length
+    centers = np.array([[xr, -1.0], [xr, walls.gap + 1.0]])
     S = constraint_matrix(x, body, centers, True)
     nk = S.shape[0]
     w = np.zeros(M.shape[0])
     w[:nk] = S @ walls.wall_velocities().ravel()
-    f = spd_factor_solve(M, w[:, None])[:, 0]
+    with blas_threads(M.shape[0]):
+        f = spd_factor_solve(M, w[:, None])[:, 0]
     on_wall = -np.asarray(S.T @ f[:nk]).reshape(2, 3)
-    return wall_shear_stress(walls, on_wall[:, :2])
+    return wall_shear_stress(walls, on_wall[:, :2]), (float(on_wall[0, 2]), float(on_wall[1, 2]))
+
+
+def _offset(walls: Walls, t: float) -> float:
+    return round(float(np.mod(2.0 * walls.speed * t, walls.spacing)), 12)
 
 
 def empty_cell_stress(walls: Walls, t: float = 0.0) -> float:
@@ -404,8 +416,13 @@ def empty_cell_stress(walls: Walls, t: float = 0.0) -> float:
     The two rows slide past each other at 2U, so the particle-free stress is periodic
     in t with period spacing/(2U); it normalises η_r so that the empty cell gives 1.
     """
-    offset = float(np.mod(2.0 * walls.speed * t, walls.spacing))
-    return _empty_cell_stress(walls, round(offset, 12))
+    return _empty_cell(walls, _offset(walls, t))[0]
+
+
+def empty_cell_torque(walls: Walls, t: float = 0.0) -> np.ndarray:
+    """Wall torques (2,) of the particle-free cell at time t (the background of
+    ``State.wall_torque``: the wall spheres are held against rotation in the shear)."""
+    return np.array(_empty_cell(walls, _offset(walls, t))[1])
 
 
 def solve(system: System, lubrication: bool = True) -> State:

@@ -259,8 +259,9 @@ class System:
                 "leave flow unset (no flow) or drop the box for unbounded shear"
             )
         setf(self, "monolayer", as_bool("System.monolayer", self.monolayer))
-        if self.n_bodies == 0:
-            raise ValueError("System needs at least one fiber or sphere (fibers=[], spheres=[])")
+        if self.n_bodies == 0 and self.walls is None:
+            raise ValueError("System needs at least one fiber or sphere (fibers=[], spheres=[]); "
+                             "only a wall cell may be empty")
         min_gap = _finite("System.min_gap", self.min_gap)
         if min_gap < 0.0:
             raise ValueError(f"System.min_gap must be >= 0 (no overlap), got {self.min_gap!r}")
@@ -367,6 +368,7 @@ class System:
         """Body centroids (n_bodies, 2)."""
         c = [f.center for f in self.fibers] + [s.center for s in self.spheres]
         return np.asarray(c, dtype=float).reshape(-1, 2)
+
 
     def body_angles(self) -> np.ndarray:
         """Body angles θ (n_bodies,); free spheres carry their spin angle (start 0)."""

@@ -112,7 +112,7 @@ def test_non_finite_velocities_stop_the_run(monkeypatch: pytest.MonkeyPatch) -> 
 
     calls = {"n": 0}
 
-    def faulty(system, c, a, lubrication):
+    def faulty(system, c, a, lubrication, t=0.0):
         calls["n"] += 1
         st = solve_configuration(system, c, a, lubrication)
         if calls["n"] > 5:  # RK4: a good first step (4 calls), then the 2nd step fails
@@ -131,7 +131,7 @@ def test_non_finite_velocities_stop_the_run(monkeypatch: pytest.MonkeyPatch) -> 
 def test_linalg_failure_stops_the_run(monkeypatch: pytest.MonkeyPatch) -> None:
     import sd.integrate as integ
 
-    def singular(system, c, a, lubrication):
+    def singular(system, c, a, lubrication, t=0.0):
         raise np.linalg.LinAlgError("matrix is not positive definite")
 
     monkeypatch.setattr(integ, "solve_configuration", singular)
