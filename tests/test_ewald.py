@@ -186,12 +186,15 @@ def test_xi_independence(tol):
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_symmetric_positive_definite(seed):
-    # Reciprocity makes M exactly symmetric (round-off); the far-field mobility of
-    # non-overlapping spheres is positive definite (energy dissipation) — eigenvalues > 0.
+    # The far-field mobility of non-overlapping spheres is positive definite (energy
+    # dissipation) — eigenvalues > 0.  Symmetry is information, not a check: the
+    # real-space pair blocks are written twice (M_ba = M_abᵀ) and the reciprocal part is
+    # G Gᵀ; the mirrored columns are checked through ξ-independence (test_xi_independence,
+    # tests/test_reciprocity.py).
     L = np.array([8.0, 9.0, 7.5])
     x = _config(14, L, seed=seed)
     M = ewald_mobility(x, L)
-    assert np.abs(M - M.T).max() <= 1e-14 * np.abs(M).max()
+    assert np.abs(M - M.T).max() <= 1e-14 * np.abs(M).max()  # information (see above)
     assert np.linalg.eigvalsh(M).min() > 0.0
     np.linalg.cholesky(M)
 
@@ -209,6 +212,7 @@ def test_dense_monolayer_positive_definite():
         ]
     )
     M = ewald_mobility(x, box, components="monolayer")
+    # information, not a check: symmetric by construction (see the test above)
     assert np.abs(M - M.T).max() <= 1e-14 * np.abs(M).max()
     assert np.linalg.eigvalsh(M).min() > 0.0
 

@@ -139,10 +139,13 @@ def test_force_balance_long_and_periodic():
     # (end viscous stress ~exp(-12.6)): 1e-6 relative
     fx = lo.bottom_dist[0] + lo.top_dist[0]
     assert abs(fx - lo.pressure_drop * 10.0) < 1e-6 * abs(fx)
-    # periodic: the wall loads balance exactly (round-off)
+    # (the line above can fail: wall reactions against the facet-mean end pressures)
+    # information, not checks: identities of the discrete weak form.  Periodic: Σ of all
+    # reactions = 0 (constant test function), the tied ends cancel and the body's reaction
+    # is zero, so the walls balance to round-off whatever the solution; the free body's
+    # reaction is zeroed by the 3×3 superposition solve itself.
     assert abs(pe.bottom[0] + pe.top[0]) < 1e-10 * abs(pe.bottom[0])
     assert abs(pe.bottom[1] + pe.top[1]) < 1e-10
-    # the free body carries no load
     assert lo.body_force_residual < 1e-12 and pe.body_force_residual < 1e-12
 
 

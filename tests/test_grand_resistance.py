@@ -3,6 +3,11 @@
 Exact properties of Stokes flow (reciprocal theorem: R symmetric; the
 dissipation vᵀRv of any rigid-particle motion is positive) that SD must keep
 for random non-overlapping configurations, unbounded and periodic.
+
+Symmetry here is information, not a check: ``spd_inverse`` mirrors one triangle and the
+pair blocks are mirrored in ``sd.lubrication``, so R = Rᵀ by construction.  Reciprocity
+is checked where it can fail in tests/test_reciprocity.py (unmirrored pair blocks, LU
+inverse); positive definiteness, checked below, can fail.
 """
 
 from __future__ import annotations
@@ -36,7 +41,8 @@ def test_resistance_spd_with_lubrication(rng: np.random.Generator, monolayer: bo
         system = sd.System(spheres=spheres, box=box, monolayer=monolayer)
         x = system.sphere_positions()
         R = grand_resistance(system, x, lubrication=True)
-        # symmetric to round-off relative to the largest (near-contact) entries
+        # information, not a check: symmetric by construction (mirrored blocks and
+        # inverse; see the module docstring); kept as a consistency line
         assert np.abs(R - R.T).max() <= 1e-12 * np.abs(R).max()
         ev = np.linalg.eigvalsh(0.5 * (R + R.T))
         assert ev.min() > 0.0

@@ -32,7 +32,8 @@ def test_closed_form_angle_matches_ode(r_e: float, theta0: float) -> None:
     np.testing.assert_allclose(closed, sol.y[0], rtol=1e-10, atol=1e-10)
     # continuity: no jumps of ~π anywhere
     assert np.max(np.abs(np.diff(closed))) < 0.5
-    # after one period the angle has decreased by exactly 2π
+    # after one period the angle has decreased by exactly 2π (eq 2 at the eq 3 period;
+    # the period itself is checked by quadrature in the next test)
     assert jeffery.angle(T, r_e, g, theta0) == pytest.approx(theta0 - 2 * math.pi, abs=1e-12)
 
 
@@ -53,17 +54,24 @@ def test_sphere_rotates_at_half_shear_rate() -> None:
 
 
 def test_equivalent_aspect_ratios() -> None:
-    """Harris–Pitman (eq 11), Cox, Bretherton: the closed forms themselves."""
-    assert jeffery.harris_pitman(2.0) == pytest.approx(1.14 * 2**0.844, rel=1e-15)
-    # the issue quotes the a_r = 2 Jeffery+HP period as 15.93/γ̇ (4 significant figures)
+    """Harris–Pitman (eq 11), Cox, Bretherton against numbers from outside the code.
+
+    harris_pitman and cox are transcriptions of published fits (1.14 a_r^0.844;
+    1.24 a_r/√ln a_r); re-typing the same expression here would compare the code with
+    itself.  What is checked instead: the issue's quoted a_r = 2 Jeffery + Harris–Pitman
+    period 15.93/γ̇ (4 significant figures, so ±5e-3), and Bretherton's B against the
+    angular velocity written differently (eq 1 = −(γ̇/2)(1 − B cos 2θ)).  Cox's fit has
+    no number from outside the code here: its line is information, not a check.
+    """
     assert jeffery.period(jeffery.harris_pitman(2.0)) == pytest.approx(15.93, abs=5e-3)
-    assert jeffery.cox(8.0) == pytest.approx(1.24 * 8 / math.sqrt(math.log(8)), rel=1e-15)
+    # information, not a check: at a_r = e (ln e = 1) the fit is its own constant, 1.24 e
+    assert jeffery.cox(math.e) == pytest.approx(1.24 * math.e, rel=1e-15)
     assert jeffery.bretherton(1.0) == 0.0
-    # eq 1 equals -(γ̇/2)(1 - B cos 2θ)
     r, th = 3.0, np.linspace(0, 3, 7)
     B = jeffery.bretherton(r)
     np.testing.assert_allclose(jeffery.angular_velocity(th, r), -0.5 * (1 - B * np.cos(2 * th)),
                                rtol=1e-14)
+    # the inverse of eq 3, against eq 3 (a round trip: catches the wrong root)
     assert jeffery.aspect_ratio_from_period(jeffery.period(4.2)) == pytest.approx(4.2, rel=1e-13)
 
 

@@ -18,12 +18,18 @@ def _unit(rng):
     return e / np.linalg.norm(e)
 
 
-def test_pair_resistance_symmetric_positive_definite(rng):
-    """R2B is symmetric and positive definite (dissipation > 0) at all separations."""
+def test_pair_resistance_positive_definite(rng):
+    """R2B is positive definite (dissipation > 0) at all separations.
+
+    Its symmetry is information only: the upper blocks are mirrored from the lower ones
+    in sd.lubrication._assemble_pair; reciprocity is checked against an unmirrored
+    builder in tests/test_reciprocity.py."""
     for s in (2.0001, 2.01, 2.3, 3.5, 8.0):
         R = lub.pair_resistance(s * _unit(rng))
+        # information, not a check: symmetric by construction (mirrored upper blocks)
         assert np.abs(R - R.T).max() < 1e-10 * np.abs(R).max()
-        assert np.linalg.eigvalsh(R).min() > 0
+        # eigvalsh reads one triangle only: use the full matrix's symmetric part
+        assert np.linalg.eigvalsh(0.5 * (R + R.T)).min() > 0
 
 
 def test_exact_pair_tends_to_inverted_rotne_prager(rng):

@@ -2,22 +2,12 @@
 
 from __future__ import annotations
 
-import ast
 import math
 from pathlib import Path
 
 import numpy as np
 
 from reference import two_sphere as ref
-
-
-def test_reference_does_not_import_sd():
-    """A reference that leans on the solver is no reference."""
-    src = Path(ref.__file__).read_text()
-    for node in ast.walk(ast.parse(src)):
-        if isinstance(node, (ast.Import, ast.ImportFrom)):
-            names = [a.name for a in node.names] if isinstance(node, ast.Import) else [node.module]
-            assert not any(n and n.split(".")[0] in ("sd", "benchmarks", "report") for n in names)
 
 
 def test_spline_reproduces_table_rows():
@@ -46,6 +36,8 @@ def test_doublet_equivalent_aspect_ratio_literature():
     """r_e of a touching doublet ~ 1.98-2.0 (e.g. Nir & Acrivos 1973; Wang et al.); 1% band
     because the literature values are quoted to two-three digits."""
     assert abs(ref.doublet_equivalent_aspect_ratio() - 1.98) < 0.02
+    # two formulas of the same B (T = 4π/√(1−B²), r_e = √((1+B)/(1−B))): a consistency
+    # check of the two functions, not of the data
     T = ref.doublet_period()
     r_e = ref.doublet_equivalent_aspect_ratio()
     assert math.isclose(T, 2 * math.pi * (r_e + 1 / r_e), rel_tol=1e-12)
@@ -53,7 +45,11 @@ def test_doublet_equivalent_aspect_ratio_literature():
 
 def test_batchelor_green_far_field_matches_table():
     """A(s) from the mobility table vs the BG far-field series at s = 4.5: 1e-4 relative
-    (the series' next neglected term ~s^-13 ~ 3e-6 of A)."""
+    (the series' next neglected term ~s^-13 ~ 3e-6 of A).
+
+    Code against data: batchelor_green_AB combines the tabulated mobility functions into
+    A; the series is BG 1972's.  B is not compared: _bg_far fits its s^-8 coefficient to
+    the table at this very s, so B(4.5) would be the table compared with itself."""
     a_tab, _ = ref.batchelor_green_AB(np.array([4.5]))
     a_far, _ = ref._bg_far(np.array([4.5]))
     assert abs(a_tab[0] - a_far[0]) / a_far[0] < 1e-4

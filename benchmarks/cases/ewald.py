@@ -7,21 +7,31 @@
   max relative change of M over ξ for requested accuracies 1e-4, 1e-6, 1e-8, and the
   error against a 1e-12 reference as a function of ξ.
 * ``zick_homsy`` (full): drag K(φ) of a simple cubic array, F = 6πμaKU (U the
-  superficial velocity), against Zick & Homsy (1982) Table 2 — far field (RPY = FTS here
-  by symmetry) and, where sd.lubrication exists, full SD (M∞⁻¹ + R2B − R2B∞).
+  superficial velocity).  Checked: the far field (RPY = FTS here by symmetry) against
+  Hasimoto's closed form, and full SD (M∞⁻¹ + R2B − R2B∞) against the far field plus the
+  pair corrections summed by hand over the lattice neighbours.  Reported (information):
+  both against Zick & Homsy (1982) Table 2 — the gap is SD's model error (no many-body
+  multipoles beyond FTS), which no bound from outside the code limits.
 * ``performance_ewald`` (full): build time against N at φ = 0.1 (all 11 components and
   the monolayer set), and build + dense Cholesky against the issue's step-time targets.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 
+import sd
 from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
+from sd import resistance_functions as rf
 from sd.ewald import EwaldOperator, ewald_mobility
-from sd.lubrication import lubrication_correction
+from sd.lubrication import far_field_scalars, lubrication_correction
+
+#: the solver's default pair cut-off (centre distance), used by zick_homsy's full SD
+SD_CUTOFF = next(f.default for f in dataclasses.fields(sd.System)
+                 if f.name == "lubrication_cutoff")
 
 HASIMOTO_C1 = 2.837297479  # Hasimoto (1959); 2.837297 in Beenakker (1986)
 
@@ -169,7 +179,7 @@ def _drag_coefficient(x: np.ndarray, box: np.ndarray, lubrication: bool) -> floa
     R = np.linalg.inv(M)
     R = 0.5 * (R + R.T)
     if lubrication:
-        R = R + lubrication_correction(x, box=box)
+        R = R + lubrication_correction(x, cutoff=SD_CUTOFF, box=box)
     # unknowns: Ω (3N); prescribed U (3N) = e_x, −E∞ = 0; torque-free rows 3N..6N
     U = np.zeros(3 * n)
     U[0::3] = 1.0
@@ -178,16 +188,40 @@ def _drag_coefficient(x: np.ndarray, box: np.ndarray, lubrication: bool) -> floa
     return float(np.mean(F[0::3]) / (6 * math.pi))
 
 
+def _pair_sum_K(L: float, cutoff: float) -> float:
+    """ΔK of a simple cubic array from the pair corrections, summed by hand.
+
+    All spheres translate with U = e_x and (by the lattice's symmetry) do not rotate, so
+    each neighbour at r = mL (|r| < cutoff) adds the self + cross force of the pair,
+    (X^A_11 + X^A_12)(e_x·e)² + (Y^A_11 + Y^A_12)(1 − (e_x·e)²) of R2B − R2B∞ (units of
+    6π).  From the scalar functions only: no 22×22 assembly, pair list, supercell, Ewald
+    sum or linear solve, which are what the comparison checks.
+    """
+    dk = 0.0
+    nmax = int(math.ceil(cutoff / L))
+    rng = np.arange(-nmax, nmax + 1)
+    for m in np.array(np.meshgrid(rng, rng, rng, indexing="ij")).reshape(3, -1).T:
+        r = m * L
+        d = float(np.linalg.norm(r))
+        if d == 0.0 or d >= cutoff:
+            continue
+        f = rf.resistance_scalars(d) - far_field_scalars(d)
+        c2 = (r[0] / d) ** 2
+        dk += (f[0] + f[1]) * c2 + (f[2] + f[3]) * (1.0 - c2)
+    return dk
+
+
 @register(
     "zick_homsy",
     suite="full",
     solver="sd: Ewald far field (RPY = FTS here), and SD with lubrication",
-    reference="Zick & Homsy (1982) Table 2, simple cubic array, F = 6πμaKU",
+    reference="Hasimoto (1959) closed form (far field); far field + hand-summed pair "
+    "corrections (SD); Zick & Homsy (1982) Table 2, F = 6πμaKU (information)",
     description="Drag coefficient of a simple cubic array of spheres for φ ≤ 0.216.",
 )
 def zick_homsy(ctx: RunContext) -> CaseResult:
     """K(φ) of a simple cubic array: far field, SD, and the published values."""
-    phis, k_ref, k_ff, k_sd = [], [], [], []
+    phis, k_ref, k_ff, k_sd, dk_pairs = [], [], [], [], []
     metrics = []
     for phi, K in ZICK_HOMSY_SC:
         L = (4 * math.pi / (3 * phi)) ** (1 / 3)
@@ -212,49 +246,63 @@ def zick_homsy(ctx: RunContext) -> CaseResult:
                 kf,
                 K,
                 None,
-                reason="informational: the RPY/FTS far field omits the "
-                "O(φ²) and higher multipole terms (Hasimoto's −1.5593φ² …), "
-                "expected low by ≈0.2% (φ=0.027) to ≈16% (φ=0.216)",
+                reason="informational: the RPY/FTS far field is Hasimoto's three terms and "
+                "omits the O(φ²) and higher multipole terms (Sangani–Acrivos −1.5593φ² …): "
+                "low by ≈0.2% (φ=0.027) to ≈16% (φ=0.216)",
             )
         )
-        # a 3×3×3 supercell so that the minimum-image pair list of sd.lubrication sees
-        # each nearest and next-nearest image of a sphere as a distinct pair (cut-off 4 <
-        # 3L/2); by periodicity every sphere has the drag of the one-sphere cell
-        g = np.arange(3) * L
+        # an n×n×n supercell (n ≥ 3, cut-off < nL/2) so that the minimum-image pair list
+        # of sd.lubrication sees every image within the cut-off as a distinct pair; by
+        # periodicity every sphere has the drag of the one-sphere cell
+        nsc = max(3, math.floor(2 * SD_CUTOFF / L) + 1)
+        g = np.arange(nsc) * L
         x = np.array([(a, b, c) for a in g for b in g for c in g])
-        ks = _drag_coefficient(x, np.array([3 * L] * 3), True)
+        ks = _drag_coefficient(x, np.array([nsc * L] * 3), True)
+        dk = _pair_sum_K(L, SD_CUTOFF)
         k_sd.append(ks)
-        # the far field of SD holds exactly the first three terms of the Sangani–Acrivos
-        # expansion; lubrication adds little (the array translates rigidly: no relative
-        # motion of a sphere and its images). The omitted terms, from the published
-        # expansion itself, bound how far SD may be from Zick & Homsy (+10% margin).
-        k3, k6 = _sangani_acrivos_K(phi, 3), _sangani_acrivos_K(phi, 6)
-        tol = 1.1 * abs(k6 - k3) / k6 + 2e-3
+        dk_pairs.append(dk)
+        metrics.append(
+            Metric(
+                f"K SD vs far field + pair sum, φ={phi}",
+                ks,
+                kf + dk,
+                3e-7,
+                reason="same model summed two ways (supercell, pair list, 22×22 blocks, "
+                "Ewald, solve vs neighbours × X^A, Y^A); bound: Ewald tol 1e-8 of 1/6π "
+                "gives 1e-8·K ≤ 8e-8 in K, and sd's spline for R2B∞ (1e-9 of max(|f|,1), "
+                "|f| ≤ 2.2) over ≤ 18 neighbours × 4 functions ≤ 1.6e-7 in K",
+            )
+        )
         metrics.append(
             Metric(
                 f"K SD (lubrication) vs Zick–Homsy, φ={phi}",
                 ks,
                 K,
-                tol,
-                reason="SD's far field is exact to O(φ) only (Hasimoto's three terms); "
-                "tolerance = 1.1 × the effect of the omitted Sangani–Acrivos (1982) "
-                "terms −1.5593φ² + 3.9799φ^(8/3) − 3.0734φ^(10/3), + 2e-3 for the "
-                "3-digit table",
+                None,
+                reason="informational: the pair corrections R2B − R2B∞ are not zero for "
+                "spheres translating together (only their singular parts cancel); they "
+                "add ΔK/K = +0.06%, +0.11%, +0.23% at φ = 0.064, 0.125, 0.216 (none at "
+                "φ = 0.027: no neighbour within the 4.5 cut-off), far less than the "
+                "many-body terms the FTS far field omits, so SD stays ≈0.2–16% below "
+                "Zick & Homsy",
             )
         )
         metrics.append(
             Metric(
                 f"Sangani–Acrivos 6-term K vs Zick–Homsy, φ={phi}",
-                k6,
+                _sangani_acrivos_K(phi, 6),
                 K,
                 None,
                 reason="informational: how well the published expansion itself "
                 "matches the published exact values",
             )
         )
-        ctx.progress(f"φ = {phi}: K_ff = {kf:.4f}, K_SD = {ks:.4f}, Z&H {K}")
-    data = {"phi": phis, "K_zick_homsy": k_ref, "K_far_field": k_ff, "K_sd": k_sd}
-    return CaseResult(metrics=metrics, params={"lubrication": True}, data=data)
+        ctx.progress(f"φ = {phi}: K_ff = {kf:.4f}, K_SD = {ks:.4f} (pairs +{dk:.2e}), "
+                     f"Z&H {K}")
+    data = {"phi": phis, "K_zick_homsy": k_ref, "K_far_field": k_ff, "K_sd": k_sd,
+            "dK_pairs": dk_pairs}
+    return CaseResult(metrics=metrics, params={"lubrication": True, "cutoff": SD_CUTOFF},
+                      data=data)
 
 
 @register(

@@ -182,7 +182,8 @@ def fem_symmetry_balance(ctx: RunContext) -> CaseResult:
     M = []
     why_m = ("mirror-image configurations get mirror-image meshes (build_mesh symmetric=True),"
              " so the discrete problems are exact mirrors: residual = round-off; 1e-6 is "
-             "the issue's bound")
+             "the issue's bound (a boundary condition that breaks the mirror, e.g. a wrong "
+             "sign in the rotation or Couette column, fails it)")
     M.append(Metric("|Ω(π-θ) - Ω(θ)|", abs(b["Omega"] - a["Omega"]), 0.0, 1e-6, why_m,
                     absolute=True))
     M.append(Metric("|V(π-θ) + V(θ)|", abs(b["V"] + a["V"]), 0.0, 1e-6, why_m, absolute=True))
@@ -195,25 +196,32 @@ def fem_symmetry_balance(ctx: RunContext) -> CaseResult:
     M.append(Metric("|U(H-y) + U(y)|", abs(c["U"] + a["U"]), 0.0, 5e-5, why_p, absolute=True))
     M.append(Metric("|V(θ=π/2)| (self-mirror, unsymmetric mesh)", abs(d["V"]), 0.0, 5e-5,
                     why_p, absolute=True))
-    # force balance
+    # force balance.  Only the first line can fail: it sets the walls' reaction forces
+    # against the pressure drop read off the end sections (facet means of P1 pressure), a
+    # different quantity; a wrong move of the corner DOFs' end share, a sign or scale error
+    # of Δp, or an end too close to the body fails it.  The others are identities of the
+    # discrete weak form (Σ of all reactions = 0 for the constant test function once the
+    # interior rows are solved; the free body's reaction is zeroed by the 3×3
+    # superposition solve itself): information, not checks.
     bx = a["bottom_dist"][0] + a["top_dist"][0]
     dpH = a["pressure_drop"] * H
     M.append(Metric("long: walls' Fx_dist vs Δp·H", bx, dpH, 1e-6,
                     "fluid momentum balance: body force-free, end sections carry -Δp·H "
-                    "(their viscous normal stress decays as exp(-4.2·3)); reaction forces "
-                    "make the balance exact up to the facet-integrated corner share"))
+                    "(their viscous normal stress decays as exp(-4.2·3)); measured 3e-9. "
+                    "Reactions (walls) against facet-mean pressure (ends): not an identity"))
+    ident = ("informational: an identity of the discrete weak form (Σ reactions over all "
+             "boundaries = 0 for the constant test function), round-off by construction")
     M.append(Metric("long: Σ loads on all boundaries (rel.)", a["balance_residual"], 0.0,
-                    1e-10, "weak-residual forces satisfy the global balance identically "
-                    "(the constant test function): round-off", absolute=True))
+                    None, ident, absolute=True))
     M.append(Metric("periodic: |Fx_bottom + Fx_top| (rel.)",
-                    abs(e["bottom"][0] + e["top"][0]) / (H * abs(e["bottom"][0])), 0.0, 1e-9,
-                    "periodic cell: the tied end faces cancel, so the wall shear forces "
-                    "balance exactly (round-off)", absolute=True))
+                    abs(e["bottom"][0] + e["top"][0]) / (H * abs(e["bottom"][0])), 0.0, None,
+                    ident + "; the tied end faces cancel and the body's reaction is zero",
+                    absolute=True))
     M.append(Metric("periodic: |Fy_bottom + Fy_top|", abs(e["bottom"][1] + e["top"][1]), 0.0,
-                    1e-9, "as above for the lift", absolute=True))
-    M.append(Metric("free body |F|,|T| (rel.)", a["body_force_residual"], 0.0, 1e-10,
-                    "3x3 superposition solve makes the body force- and torque-free to "
-                    "round-off", absolute=True))
+                    None, ident + " (lift)", absolute=True))
+    M.append(Metric("free body |F|,|T| (rel.)", a["body_force_residual"], 0.0, None,
+                    "informational: the 3x3 superposition solve sets the body's reaction to "
+                    "zero, so this is that solve's round-off", absolute=True))
     return CaseResult(metrics=M, params={"H": H, "y": y, "theta": th, "mesh_level": 2},
                       data={"runs": [a, b, c, d, e]})
 

@@ -222,20 +222,62 @@ def performance(ctx: RunContext) -> CaseResult:
     )
 
 
+# ---------------------------------------------------------------------------------------
+# resistance_spd: reciprocity without mirroring.  sd mirrors the pair blocks
+# (sd.lubrication._assemble_pair) and the Cholesky inverse (sd.linalg.spd_inverse), so
+# |R − Rᵀ| of sd's R is zero by construction.  The checked R is built here instead from a
+# general (LU) inverse of M∞ and pair blocks that write every block, the upper ones
+# (F←W, F←E, T←E) included, from its own Kim & Karrila / Jeffrey–Onishi formula
+# (reference.pair_tensors, also used by tests/test_reciprocity.py).
+
+def _unmirrored_resistance(x: np.ndarray, box: np.ndarray | None, cutoff: float,
+                           floor: float) -> np.ndarray:
+    """LU inverse of M∞ (not Cholesky) + Σ_pairs unmirrored (R2B − R2B∞), 11N layout."""
+    import scipy.linalg as sla
+
+    from reference.pair_tensors import independent_pair_matrix
+    from sd import lubrication as lub
+    from sd import resistance_functions as rf
+    from sd.ewald import ewald_mobility
+    from sd.mobility import grand_mobility
+
+    n = len(x)
+    M = grand_mobility(x) if box is None else ewald_mobility(x, box)
+    R = sla.lu_solve(sla.lu_factor(M), np.eye(11 * n))
+    for a in range(n):
+        for b in range(a + 1, n):
+            r = x[b] - x[a]
+            if box is not None:
+                r = r - box * np.round(r / box)
+            s = float(np.linalg.norm(r))
+            if s >= cutoff:
+                continue
+            s = max(s, 2.0 + floor)
+            f = rf.resistance_scalars(s) - lub.far_field_scalars(s)  # direct, no spline
+            loc = np.r_[3 * a:3 * a + 3, 3 * b:3 * b + 3, 3 * n + 3 * a:3 * n + 3 * a + 3,
+                        3 * n + 3 * b:3 * n + 3 * b + 3, 6 * n + 5 * a:6 * n + 5 * a + 5,
+                        6 * n + 5 * b:6 * n + 5 * b + 5]
+            R[np.ix_(loc, loc)] += independent_pair_matrix(r, f)
+    return R
+
+
 @register(
     "resistance_spd",
     suite="quick",
-    solver="sd: grand resistance M∞⁻¹ + Σ(R2B − R2B∞), random monolayers, gaps ≥ 1e-3",
-    reference="reciprocal theorem (R symmetric) and positive dissipation (R positive definite)",
-    description="Symmetry residual and smallest eigenvalue of R, unbounded and periodic.",
+    solver="sd: grand resistance M∞⁻¹ + Σ(R2B − R2B∞), random 3D-solve monolayers, "
+    "centre distances ≥ 2.001",
+    reference="reciprocal theorem (R symmetric) checked without mirroring: LU inverse of "
+    "M∞ + pair blocks written block by block (KK 1991, JO 1984); positive dissipation",
+    description="Symmetry of the unmirrored R, sd's R against it, and the smallest "
+    "eigenvalue of R, unbounded and periodic.",
 )
 def resistance_spd(ctx: RunContext) -> CaseResult:
-    """Worst symmetry residual and worst eigenvalue ratio over random configurations."""
+    """Worst residuals and worst eigenvalue ratio over random configurations."""
     from sd.solver import grand_resistance
 
     rng = np.random.default_rng(99)
     L = 16.0
-    worst_sym = 0.0
+    worst_sym = worst_dev = worst_sd_sym = 0.0
     min_ratio = math.inf
     for periodic in (False, True):
         for _ in range(3):
@@ -245,20 +287,40 @@ def resistance_spd(ctx: RunContext) -> CaseResult:
                 if all(np.linalg.norm(((p - q) + L / 2) % L - L / 2) >= 2.001 for q in pts):
                     pts.append(p)
             system = sd.System(spheres=[sd.Sphere(center=tuple(p)) for p in pts],
-                               box=sd.Box(L, L, 12.0) if periodic else None)
-            R = grand_resistance(system, system.sphere_positions(), lubrication=True)
-            worst_sym = max(worst_sym, float(np.abs(R - R.T).max() / np.abs(R).max()))
+                               box=sd.Box(L, L, 12.0) if periodic else None, monolayer=False)
+            x = system.sphere_positions()
+            box = np.asarray(system.box.lengths, dtype=float) if periodic else None
+            R = grand_resistance(system, x, lubrication=True)
+            Ru = _unmirrored_resistance(x, box, system.lubrication_cutoff,
+                                        system.lubrication_floor)
+            scale = float(np.abs(Ru).max())
+            worst_sym = max(worst_sym, float(np.abs(Ru - Ru.T).max()) / scale)
+            worst_dev = max(worst_dev, float(np.abs(R - Ru).max()) / scale)
+            worst_sd_sym = max(worst_sd_sym, float(np.abs(R - R.T).max() / np.abs(R).max()))
             ev = np.linalg.eigvalsh(0.5 * (R + R.T))
             min_ratio = min(min_ratio, float(ev[0] / ev[-1]))
         ctx.progress(f"periodic={periodic}: min λ/λmax so far {min_ratio:.3e}")
     return CaseResult(
         metrics=[
-            Metric("max |R − Rᵀ| / max |R|", worst_sym, 0.0, 1e-12, absolute=True,
-                   reason="R is symmetric by the reciprocal theorem; only round-off remains"),
+            Metric("unmirrored R: max |R − Rᵀ| / max |R|", worst_sym, 0.0, 1e-11,
+                   absolute=True,
+                   reason="reciprocal theorem with nothing mirrored: the upper pair blocks "
+                   "(B̃, G̃, H̃) from their own formulas against the lower ones, and a general "
+                   "LU inverse of M∞; LU round-off n·ε·cond(M∞) ≈ 264 · 2e-16 · 30 ≈ 2e-12 "
+                   "(cond(M∞) ≈ 11–30 here)"),
+            Metric("sd R vs unmirrored R: max |Δ| / max |R|", worst_dev, 0.0, 5e-8,
+                   absolute=True,
+                   reason="sd mirrors its lower blocks, so a sign error there keeps sd's R "
+                   "symmetric but fails this; the bound is sd's spline table for R2B∞ "
+                   "(1e-9 of max(|f|,1)) × |f∞| ≤ 2.2 × 25 × 6 pairs / max|R| ≥ 6π ≈ 2e-8"),
+            Metric("sd R: max |R − Rᵀ| / max |R|", worst_sd_sym, 0.0, None, absolute=True,
+                   reason="informational: symmetric by construction (mirrored pair blocks "
+                   "and Cholesky inverse), so it cannot fail"),
             Metric("min λ(R) / max λ(R) > 0", min_ratio, 0.0, None,
-                   reason="informational value; must be positive (checked in tests)"),
+                   reason="informational value; positivity is the next line"),
             Metric("positive definite (1 = yes)", float(min_ratio > 0.0), 1.0, 0.0,
                    reason="dissipation vᵀRv > 0 for every rigid motion"),
         ],
-        params={"configurations": 6, "spheres": 24, "min_gap": 1e-3, "box": [L, L, 12.0]},
+        params={"configurations": 6, "spheres": 24, "min_centre_distance": 2.001,
+                "box": [L, L, 12.0]},
     )
