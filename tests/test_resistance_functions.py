@@ -2,7 +2,9 @@
 
 References: shared tables two_sphere_resistance_equal_A.csv (Townsend 2023 near-contact forms
 for s <= 2.01; Wilson 2013 Lamb's-solution code for s >= 2.025) and _B.csv (JO 1984 series via
-libstokes); exact rotlet-image series for X^C (Jeffery 1915).
+libstokes).  Every table check evaluates the solver path (resistance_scalars_array); table
+entries are set aside only on the word of reference.bispherical (exact A, B, C functions; the
+direct sd-vs-exact comparison is in tests/test_bispherical.py).
 """
 
 from __future__ import annotations
@@ -25,83 +27,101 @@ def _err(value: np.ndarray, ref: np.ndarray) -> np.ndarray:
     return np.abs(value - ref) / np.maximum(np.abs(ref), FLOOR)
 
 
-def test_lamb_rows_of_table_A():
-    """Table A rows 2.025 <= s <= 4 (Lamb's solution, tol ~1e-8) vs the full series form."""
+def test_lamb_rows_of_table_A_away_from_contact():
+    """Table A rows 2.2 <= s <= 4 (Lamb's solution, stated tol 1e-8) vs the solver path.
+
+    Away from contact both are converged far below the 1e-3 requirement: 2e-5 (measured
+    <= 1.3e-7), Z^M 1e-4 (measured 5.4e-5 at s = 2.2, where tables A and B themselves
+    differ by 3.8e-5 for Z^M_12 and 1.2e-4 for Y^M_12).  Rows closer to contact are checked,
+    entry by entry, in test_table_entries_checked.
+    """
     tab = load_table(A)
-    m = (tab["s"] >= 2.0249) & (tab["s"] <= 4.0 + 1e-9)
+    m = (tab["s"] >= 2.2 - 1e-9) & (tab["s"] <= 4.0 + 1e-9)
     me = rf.resistance_scalars_array(tab["s"][m])
-    for f, name in enumerate(rf.NAMES):
-        e = _err(me[:, f], tab[name][m])
-        # 1e-3 is the issue's requirement.  Z^M_12 is the exception: it differs from the
-        # Lamb code by 2.6e-4 abs at s = 2.025 (table B differs from A there in the other
-        # direction; our series is converged to 1e-6), so it is checked from s = 2.05 on.
-        if name == "ZM12":
-            e = e[tab["s"][m] >= 2.05]
-        assert e.max() < 1e-3, (name, e.max())
-    # away from contact (s >= 2.2) the series and the Lamb code agree far better
-    # (2e-5; Z^M excepted: 5e-5, the same dispute as above, decaying away from contact)
-    m2 = tab["s"][m] >= 2.2
     ref = np.column_stack([tab[n][m] for n in rf.NAMES])
-    e2 = _err(me[m2], ref[m2]).max(axis=0)
+    e2 = _err(me, ref).max(axis=0)
     assert e2[:20].max() < 2e-5 and e2[20:].max() < 1e-4
 
 
-def test_near_contact_rows_of_table_A_follow_the_asymptotic_form():
-    """Rows s <= 2.01 of table A are the near-contact forms: compare with ours (same form).
+@pytest.fixture(scope="module")
+def entries() -> dict:
+    """Table entries classified without sd (benchmarks.cases.two_sphere.classify_table_entries)."""
+    from benchmarks.cases.two_sphere import classify_table_entries
 
-    Checks the singular coefficients and the O(1) constants (from our 200-term sums; the
-    table's come from Townsend's 100-199-term sums, hence the 1e-4-level differences).
+    return classify_table_entries()
+
+
+@pytest.mark.parametrize("table", ["A", "B"])
+def test_table_entries_checked(entries, table):
+    """Every *checked* entry of the table vs the solver path, 1e-3 (floored relative).
+
+    Entries are set aside only by reference.bispherical (A, B, C functions: the table deviates
+    from the exact solution by > 1e-3) or, for G, H, M (no exact solution), left unverified
+    where tables A and B do not agree to 1e-4 = TOL/10 (see classify_table_entries).  This
+    replaces the previous B_DISPUTED list, which rested on sd's own image series.
     """
-    tab = load_table(A)
-    m = tab["s"] <= 2.0100001
-    nf = rf.near_field_form(tab["s"][m])
-    for f, name in enumerate(rf.NAMES):
-        assert _err(nf[:, f], tab[name][m]).max() < 1.1e-3, name
+    d = entries[table]
+    for name in rf.NAMES:
+        ok = d["status"][name] == "checked"
+        assert ok.sum() >= 4, name  # the check must not be emptied (Y^M_12 in B: 4 rows)
+        e = d["sd_err"][name][ok]
+        assert e.max() < 1e-3, (name, d["s"][ok][np.argmax(e)], e.max())
 
 
-#: Table-B entries contradicted by an independent exact reference, so unusable at 1e-3:
-#: X^C_12 (s = 2.001) by the exact rotlet-image series; Y^C_12, Y^M_12, Z^M_12 (s <= 2.1) by
-#: the Lamb's-solution rows of table A at s = 2.05, 2.1 (checked in test_table_B_conflicts).
-B_DISPUTED = {"XC12": 2.001, "YC12": 2.1, "YM12": 2.1, "ZM12": 2.1}
+def test_set_aside_entries_are_off_the_exact_solution(entries):
+    """The set-aside A, B, C entries: bispherical says the table is off by > 1e-3 there, and
+    the solver is much closer to the exact value than the table (so setting them aside hides
+    no sd error).  They are table A's near-contact asymptotic rows (s = 2.005-2.02, O(xi)
+    terms dropped) and table B's X^C_12 (s = 2.001) and Y^C_12 (s <= 2.05)."""
+    from benchmarks.cases.two_sphere import EXACT_NAMES, SET_ASIDE
+
+    n_aside = 0
+    for d in entries.values():
+        for name in EXACT_NAMES:
+            aside = d["status"][name] == SET_ASIDE
+            n_aside += int(aside.sum())
+            for i in np.flatnonzero(aside):
+                ex = d["exact"][i][name]
+                assert abs(d["sd"][name][i] - ex) < 0.1 * abs(d["table"][name][i] - ex), name
+    assert n_aside > 0
+    b = entries["B"]
+    assert set(b["s"][b["status"]["XC12"] != "checked"]) == {2.001}
+    assert set(b["s"][b["status"]["YC12"] != "checked"]) == {2.001, 2.005, 2.01, 2.02, 2.05}
 
 
-def test_table_B():
-    """Table B (JO series via libstokes) at 2.001 <= s <= 4 vs the full series form."""
-    tb = load_table(B)
-    m = tb["s"] <= 4.0 + 1e-9
-    s = tb["s"][m]
-    me = rf.resistance_scalars_array(s)
-    for f, name in enumerate(rf.NAMES):
-        ok = s > B_DISPUTED.get(name, 0.0) + 1e-9
-        assert _err(me[ok, f], tb[name][m][ok]).max() < 1e-3, name
+def test_unverified_stresslet_entries_are_reported(entries):
+    """G, H, M entries the two tables do not confirm (to TOL/10): unverified, reported as info.
 
-
-def test_table_B_conflicts():
-    """The excluded B entries really conflict (> 1e-3) with the exact arbiters."""
-    ta, tb = load_table(A), load_table(B)
-    ib = int(np.argmin(np.abs(tb["s"] - 2.001)))
-    x11, x12 = rf.xc_image_series(2.001)
-    assert _err(np.array(tb["XC12"][ib]), np.array(x12)) > 1e-3
-    for name in ("YC12", "YM12", "ZM12"):
-        ia = int(np.argmin(np.abs(ta["s"] - 2.05)))
-        ib = int(np.argmin(np.abs(tb["s"] - 2.05)))
-        assert _err(np.array(tb[name][ib]), np.array(ta[name][ia])) > 1e-3, name
-
-
-@pytest.mark.parametrize("s", [2.0001, 2.001, 2.01, 2.1, 2.5, 4.0])
-def test_xc_exact_image_series(s):
-    """X^C from the series vs direct summation of the exact rotlet images.
-
-    Tolerance 5e-6: the 200-term truncation of the (singular-subtracted) series at contact.
+    E.g. Y^M_12 at s <= 2.2 (A and B differ by up to 1.2e-2 near contact, 1.2e-4 at 2.2),
+    Z^M_12 at s = 2.025 (A only; A and B disagree on both sides), the rows below s = 2.001
+    (table A only), and s = 2.005 where A and B agree to 7e-4-9e-4 but sd differs from both
+    by 1.2e-3 (Y^G_12, Y^H_11) to 2.4e-3 (Z^M_12) -- there the tables' A, B, C entries are
+    off the exact solution by up to 1.3e-3, so their agreement does not certify 1e-3.
+    All unverified entries lie at s <= 2.4.
     """
-    x11, x12 = rf.xc_image_series(s)
-    v = rf.resistance_scalars(s)
-    assert abs(v[6] - x11) < 5e-6 and abs(v[7] - x12) < 5e-6
+    from benchmarks.cases.two_sphere import UNVERIFIED
+
+    unverified = {}
+    for key, d in entries.items():
+        for name in rf.NAMES[10:]:
+            bad = d["status"][name] == UNVERIFIED
+            assert np.all(np.isfinite(d["sd_err"][name][bad]))
+            if bad.any():
+                unverified[(key, name)] = d["s"][bad].tolist()
+    assert 2.1 in unverified[("B", "YM12")] and 2.025 in unverified[("A", "ZM12")]
+    assert 2.005 in unverified[("B", "ZM12")]
+    assert all(s <= 2.4 + 1e-9 for v in unverified.values() for s in v)
 
 
 def test_contact_xc_closed_form():
-    """X^C at contact: zeta(3, 1/2)/8 = 7 zeta(3)/8 and -zeta(3)/8 (JO 1984 eq 6.x)."""
+    """X^C at contact: zeta(3, 1/2)/8 = 7 zeta(3)/8 and -zeta(3)/8 (JO 1984 eq 6.x).
+
+    Solver path at xi = 1e-6: the next term (1/8) xi log(1/xi) is 1.7e-6, the series
+    truncation ~2e-6, hence 5e-6.  The stored contact constants must agree too.
+    """
     z3 = 1.2020569031595942
+    v = rf.resistance_scalars(2.000001)
+    assert abs(v[6] - 7 * z3 / 8) < 5e-6 and abs(v[7] + z3 / 8) < 5e-6
     c = rf.contact_constants()
     assert abs(c[6] - 7 * z3 / 8) < 5e-6 and abs(c[7] + z3 / 8) < 5e-6
 

@@ -1,7 +1,11 @@
 """Two-sphere hydrodynamics: exact resistance/mobility functions, doublet, free pair.
 
 * ``two_sphere_resistance``: the eleven functions (self and pair) of
-  :mod:`sd.resistance_functions` against both shared tables, 2.001 <= s <= 4.
+  :mod:`sd.resistance_functions` (the solver path) against both shared tables, s <= 4; a
+  table entry is set aside only on the word of :mod:`reference.bispherical` (A, B, C) or,
+  for G, H, M, reported as unverified where the two tables disagree.
+* ``bispherical_two_sphere``: the ten A, B, C functions against the exact bispherical
+  solution, s = 2.0001-4 (1e-5), and the sphere-plane reference against GCB/Brenner.
 * ``two_sphere_mobility``: the inverted exact pair resistance against the Lamb's-solution
   mobility table (Wilson 2013) and Jeffrey & Onishi (1984) Tables 9-20.
 * ``rigid_doublet``: SD (``sd.solve(..., lubrication=True)``, i.e. M_inf^-1 + R2B - R2B_inf)
@@ -27,122 +31,152 @@ _FLOOR_REASON = (
     "an absolute floor 0.1 (error/max(|F|, 0.1)): the tables' own contact constants differ "
     "by ~1e-4 absolute and several functions cross zero (Y^M_12 at s~2.001, Y^H_11 at ~2.12)"
 )
-#: table-B entries contradicted by an exact arbiter (see tests/test_resistance_functions.py)
-B_DISPUTED = {"XC12": 2.001, "YC12": 2.1, "YM12": 2.1, "ZM12": 2.1}
+TABLES = {"A": "two_sphere_resistance_equal_A.csv", "B": "two_sphere_resistance_equal_B.csv"}
+#: the functions reference.bispherical solves exactly (A, B, C); the others (G, H, M) are not
+EXACT_NAMES = (
+    "XA11", "XA12", "YA11", "YA12", "YB11", "YB12", "XC11", "XC12", "YC11", "YC12",
+)  # fmt: skip
+#: two tables confirm a G, H, M entry only if they agree to TOL/10: the near-contact rows of both
+#: are asymptotic forms that can share an O(1e-3) error (table A's A, B, C entries at s = 2.005
+#: are off the exact solution by up to 1.3e-3 while agreeing with table B to 1e-3)
+AGREE = TOL / 10
+#: status of a table entry (see :func:`classify_table_entries`)
+CHECKED, SET_ASIDE, UNVERIFIED = "checked", "set aside (bispherical)", "unverified"
 
 
 def _err(v: np.ndarray, r: np.ndarray) -> np.ndarray:
     return np.abs(v - r) / np.maximum(np.abs(r), FLOOR)
 
 
+def classify_table_entries(tol: float = TOL, s_max: float = 4.0, agree: float = AGREE) -> dict:
+    """Which entries of tables A and B can judge the solver, decided without ``sd``.
+
+    * A, B, C functions: an entry is *set aside* iff it deviates from the exact bispherical
+      solution (:mod:`reference.bispherical`) by more than ``tol`` (floored relative error);
+      otherwise it is *checked*.
+    * G, H, M functions (no exact solution built): at a separation present in both tables,
+      the entry is *checked* iff the two tables agree within ``agree`` (:data:`AGREE`), else
+      *unverified*; an entry of one table only is *checked* iff the two tables agree at the
+      nearest common separations on both sides (so the Lamb-code rows between verified rows
+      count), else *unverified* (e.g. below s = 2.001, the first common row).
+
+    Returns ``{"A": {...}, "B": {...}}``, each with ``s`` (array), ``table``, ``sd`` (the
+    solver path, :func:`sd.resistance_functions.resistance_scalars_array`), ``sd_err``
+    (floored error of sd vs the table), ``evidence`` (ABC: table vs exact; GHM: A vs B at the
+    common separation, NaN elsewhere) and ``status`` (per function, arrays of strings).
+    """
+    from reference import bispherical as bs
+    from sd import resistance_functions as rf
+
+    tabs = {k: ref.load_table(v) for k, v in TABLES.items()}
+    out: dict = {}
+    for key, tab in tabs.items():
+        m = tab["s"] <= s_max + 1e-9
+        s = tab["s"][m]
+        exact = [bs.two_sphere_functions(float(x)) for x in s]
+        me = rf.resistance_scalars_array(s)
+        out[key] = {
+            "s": s,
+            "exact": exact,
+            "table": {n: tab[n][m] for n in rf.NAMES},
+            "sd": {n: me[:, f] for f, n in enumerate(rf.NAMES)},
+        }
+    sa, sb = out["A"]["s"], out["B"]["s"]
+    common = np.array([x for x in sa if np.min(np.abs(sb - x)) < 1e-9])
+    ia = {float(x): int(np.argmin(np.abs(sa - x))) for x in common}
+    ib = {float(x): int(np.argmin(np.abs(sb - x))) for x in common}
+    for d in out.values():
+        d["sd_err"], d["evidence"], d["status"] = {}, {}, {}
+        for n in d["table"]:
+            tabv, sdv = d["table"][n], d["sd"][n]
+            d["sd_err"][n] = _err(sdv, tabv)
+            if n in EXACT_NAMES:
+                ex = np.array([e[n] for e in d["exact"]])
+                ev = _err(tabv, ex)
+                st = np.where(ev > tol, SET_ASIDE, CHECKED)
+            else:
+                ta_n, tb_n = out["A"]["table"][n], out["B"]["table"][n]
+                diff_ab = {
+                    float(x): float(_err(np.array(ta_n[ia[x]]), np.array(tb_n[ib[x]])))
+                    for x in common
+                }
+                ev = np.full(len(d["s"]), np.nan)
+                st = np.empty(len(d["s"]), dtype=object)
+                for i, x in enumerate(d["s"]):
+                    c = common[np.abs(common - x) < 1e-9]
+                    if len(c):
+                        ev[i] = diff_ab[float(c[0])]
+                        ok = ev[i] <= agree
+                    else:
+                        lo, hi = common[common < x], common[common > x]
+                        ok = bool(len(lo) and len(hi))
+                        ok = ok and max(diff_ab[float(lo[-1])], diff_ab[float(hi[0])]) <= agree
+                    st[i] = CHECKED if ok else UNVERIFIED
+                st = st.astype(str)
+            d["evidence"][n] = ev
+            d["status"][n] = st
+    return out
+
+
 @register(
     "two_sphere_resistance",
     suite="quick",
-    solver="sd.resistance_functions (JO 1984 / J 1992 series, singular-subtracted, 200 terms)",
-    reference="tables A (Townsend 2023 near forms; Wilson 2013 Lamb code) and B (libstokes)",
+    solver="sd.resistance_functions.resistance_scalars_array (the solver path: JO 1984 / J 1992 "
+    "series, singular-subtracted, 200 terms)",
+    reference="tables A (Townsend 2023 near forms; Wilson 2013 Lamb code) and B (libstokes); "
+    "entries set aside only by reference.bispherical (A, B, C) or by A-B disagreement (G, H, M)",
     description="eleven exact two-sphere resistance functions (11 and 12) vs both tables",
 )
 def two_sphere_resistance(ctx: RunContext) -> CaseResult:
-    """Max floored-relative error of each function against each table."""
+    """Max floored-relative error of each function against each table, on the checked rows."""
     from sd import resistance_functions as rf
 
-    ta = ref.load_table("two_sphere_resistance_equal_A.csv")
-    tb = ref.load_table("two_sphere_resistance_equal_B.csv")
+    cls = classify_table_entries()
     metrics: list[Metric] = []
-    sa = ta["s"][(ta["s"] <= 4.0 + 1e-9)]
-    lamb = sa >= 2.0249
-    near = sa <= 2.0100001
-    va = rf.resistance_scalars_array(sa)
-    nf = rf.near_field_form(sa[near], n_sum=rf.TOWNSEND_TERMS)
-    sb = tb["s"][tb["s"] <= 4.0 + 1e-9]
-    vb = rf.resistance_scalars_array(sb)
-    data: dict = {"s_A": sa.tolist(), "s_B": sb.tolist(), "err_A": {}, "err_B": {}}
-    for f, name in enumerate(rf.NAMES):
-        ra = ta[name][: len(sa)]
-        ea = np.full(len(sa), np.nan)
-        ea[lamb] = _err(va[lamb, f], ra[lamb])
-        ea[near] = _err(nf[:, f], ra[near])
-        data["err_A"][name] = ea.tolist()
-        use = lamb & ((sa >= 2.0499) if name == "ZM12" else True)
-        metrics.append(
-            Metric(
-                f"{name} vs A (Lamb rows)",
-                float(np.max(ea[use])),
-                0.0,
-                TOL,
-                absolute=True,
-                reason=_FLOOR_REASON
-                + (
-                    "; Z^M_12 from s = 2.05: at 2.025 the Lamb code and "
-                    "table B differ from our converged series in opposite "
-                    "directions (2.6e-4 abs)"
-                    if name == "ZM12"
-                    else ""
-                ),
-            )
-        )
-        metrics.append(
-            Metric(
-                f"{name} vs A (near-contact rows, same asymptotic form)",
-                float(np.max(ea[near])),
-                0.0,
-                TOL,
-                absolute=True,
-                reason="rows s <= 2.01 of table A are the near-contact forms with Townsend's "
-                "truncated constants; compared with our form at the same truncation",
-            )
-        )
-        rb = tb[name][: len(sb)]
-        eb = _err(vb[:, f], rb)
-        data["err_B"][name] = eb.tolist()
-        ok = sb > B_DISPUTED.get(name, 0.0) + 1e-9
-        metrics.append(
-            Metric(
-                f"{name} vs B",
-                float(np.max(eb[ok])),
-                0.0,
-                TOL,
-                absolute=True,
-                reason=_FLOOR_REASON
-                + (
-                    f"; B rows s <= {B_DISPUTED[name]} excluded: they contradict the exact "
-                    "arbiter (image series for X^C, Lamb rows of A at s = 2.05 for the others)"
-                    if name in B_DISPUTED
-                    else ""
-                ),
-            )
-        )
-        if name in B_DISPUTED:
+    data: dict = {"s_A": cls["A"]["s"].tolist(), "s_B": cls["B"]["s"].tolist()}
+    for key in ("A", "B"):
+        d = cls[key]
+        data[f"err_{key}"] = {n: d["sd_err"][n].tolist() for n in rf.NAMES}
+        data[f"status_{key}"] = {n: d["status"][n].tolist() for n in rf.NAMES}
+        data[f"evidence_{key}"] = {
+            n: [float(v) if np.isfinite(v) else None for v in d["evidence"][n]] for n in rf.NAMES
+        }
+    for name in rf.NAMES:
+        for key in ("A", "B"):
+            d = cls[key]
+            e, st, s = d["sd_err"][name], d["status"][name], d["s"]
+            ok = st == CHECKED
+            skipped = ", ".join(f"{x:g}" for x in s[~ok])
+            reason = _FLOOR_REASON
+            if (~ok).any():
+                why = (
+                    "deviate from the exact bispherical solution by > 1e-3"
+                    if name in EXACT_NAMES
+                    else "are not confirmed by the other table within 1e-3"
+                )
+                reason += f"; rows s = {skipped} {why} (reported separately as info)"
             metrics.append(
                 Metric(
-                    f"{name} vs B, disputed rows (info)",
-                    float(np.max(eb[~ok])),
-                    0.0,
-                    None,
-                    absolute=True,
-                    reason="B contradicted by an exact reference there",
-                )
+                    f"{name} vs {key}", float(np.max(e[ok])), 0.0, TOL, absolute=True, reason=reason
+                )  # fmt: skip
             )
-    x11, x12 = rf.xc_image_series(2.0001)
-    v = rf.resistance_scalars(2.0001)
-    metrics.append(
-        Metric(
-            "XC11 vs exact image series, s = 2.0001",
-            float(v[6]),
-            x11,
-            1e-5,
-            reason="200-term truncation at contact is ~2e-6",
-        )
-    )
-    metrics.append(
-        Metric(
-            "XC12 vs exact image series, s = 2.0001",
-            float(v[7]),
-            x12,
-            1e-4,
-            reason="200-term truncation at contact is ~2e-6 (abs)",
-        )
-    )
+            if (~ok).any():
+                i = int(np.argmax(np.where(ok, -np.inf, e)))
+                ev = d["evidence"][name][i]
+                what = "table vs exact" if name in EXACT_NAMES else "A vs B"
+                ev_txt = f"{what} {ev:.2g}" if np.isfinite(ev) else "no second table at this s"
+                metrics.append(
+                    Metric(
+                        f"{name} vs {key}, {st[i]} rows (info)",
+                        float(e[i]),
+                        0.0,
+                        None,
+                        absolute=True,
+                        reason=f"largest sd deviation on rows s = {skipped}; at s = {s[i]:g}: "
+                        f"{ev_txt}"
+                        + ("" if name in EXACT_NAMES else "; these entries are unverified"),
+                    )
+                )
     metrics.append(
         Metric(
             "join error at s = 2.5",
@@ -168,8 +202,181 @@ def two_sphere_resistance(ctx: RunContext) -> CaseResult:
     )
     return CaseResult(
         metrics=metrics,
-        params={"n_terms": rf.N_TERMS, "s_switch": rf.S_SWITCH, "floor": FLOOR},
+        params={"n_terms": rf.N_TERMS, "s_switch": rf.S_SWITCH, "floor": FLOOR, "tol": TOL},
         data=data,
+    )
+
+
+#: separations of the sd-vs-exact comparison: gaps 1e-4 ... 1 (log), then 3 ... 4
+BISPH_S = np.concatenate([2.0 + np.logspace(-4, 0, 21), np.linspace(3.0, 4.0, 6)[1:]])
+BISPH_TOL = 1e-5
+
+
+def _gcb_raw() -> tuple[list[str], list[list[str]]]:
+    """Header and rows of the GCB/Brenner table as printed (strings keep the digits)."""
+    path = ref.reference_data_dir() / "sphere_wall_resistance_GCB1967.csv"
+    lines = [ln.strip() for ln in path.read_text().splitlines()]
+    lines = [ln for ln in lines if ln and not ln.startswith("#")]
+    return lines[0].split(","), [ln.split(",") for ln in lines[1:]]
+
+
+def _last_digit(txt: str) -> float:
+    mant, _, exp = txt.lower().partition("e")
+    frac = mant.split(".")[1] if "." in mant else ""
+    return 10.0 ** (-len(frac) + (int(exp) if exp else 0))
+
+
+@register(
+    "bispherical_two_sphere",
+    suite="quick",
+    solver="sd.resistance_functions.resistance_scalars_array (the solver path)",
+    reference="reference.bispherical: exact Stokes solutions in bispherical coordinates "
+    "(Stimson & Jeffery 1926, Jeffery 1915, O'Neill 1964 / GCB 1967 m = 1 problem)",
+    description="sd's ten A/B/C two-sphere functions vs the exact solution, s = 2.0001-4; "
+    "sphere-plane reference vs the GCB (1967) / Brenner (1961) tables; truncation study",
+)
+def bispherical_two_sphere(ctx: RunContext) -> CaseResult:
+    """Block-relative error of sd vs the exact functions; sphere-plane tables; truncation."""
+    from reference import bispherical as bs
+    from sd import resistance_functions as rf
+
+    names = bs.TWO_SPHERE_NAMES
+    me = rf.resistance_scalars_array(BISPH_S)
+    ex = [bs.two_sphere_functions(float(x)) for x in BISPH_S]
+    block = {n: [] for n in names}
+    plain = {n: [] for n in names}
+    for i, w in enumerate(ex):
+        for n in names:
+            v = float(me[i, rf.NAMES.index(n)])
+            scale = max(abs(w[n[:2] + "11"]), abs(w[n[:2] + "12"]))
+            block[n].append(abs(v - w[n]) / scale)
+            plain[n].append(abs(v - w[n]) / abs(w[n]))
+    metrics: list[Metric] = []
+    for n in names:
+        k = int(np.argmax(block[n]))
+        metrics.append(
+            Metric(
+                f"{n}: sd vs exact, s = 2.0001-4",
+                float(block[n][k]),
+                0.0,
+                BISPH_TOL,
+                absolute=True,
+                reason="required 1e-5; error relative to the 2x2 block [[F11, F12], [F12, F11]] "
+                "the solver assembles (max(|F11|, |F12|)), so a small pair entry next to an O(1) "
+                f"self entry is not over-weighted; worst at s = {BISPH_S[k]:.6g}",
+            )
+        )
+        k = int(np.argmax(plain[n]))
+        metrics.append(
+            Metric(
+                f"{n}: plain relative error (info)",
+                float(plain[n][k]),
+                0.0,
+                None,
+                absolute=True,
+                reason=f"|F - F_exact| / |F_exact|, worst at s = {BISPH_S[k]:.6g}",
+            )
+        )
+    # sphere-plane reference vs the published tables (units of the last printed digit)
+    head, rows = _gcb_raw()
+    sp_alpha, sp_units = [], {n: [] for n in ("Ft", "Tt", "Fr", "Tr", "Fs", "Ts", "lambda_ser")}
+    lam_tab = []
+    for row in rows:
+        if row[0] == "inf":
+            continue
+        alpha = round(math.acosh(float(row[0])), 2)  # GCB tabulate at round alpha
+        v = bs.sphere_plane(math.cosh(alpha))
+        sp_alpha.append(alpha)
+        for n in ("Ft", "Tt", "Fr", "Tr", "Fs", "Ts"):
+            txt = row[head.index(n)]
+            sp_units[n].append(abs(float(txt) - v[n]) / _last_digit(txt))
+        txt = row[head.index("Brenner_lambda_series_computed")]
+        sp_units["lambda_ser"].append(abs(float(txt) - v["lambda"]) / _last_digit(txt))
+        txt = row[head.index("Brenner61_table")]
+        if txt:
+            lam_tab.append(abs(float(txt) - v["lambda"]) / v["lambda"])
+    for n, units in sp_units.items():
+        tol = {"Fs": 4.0, "Ts": 4.0}.get(n, 1.5 if n != "lambda_ser" else 1.0)
+        metrics.append(
+            Metric(
+                f"sphere-plane {n} vs table (units of last digit)",
+                float(max(units)),
+                0.0,
+                tol,
+                absolute=True,
+                reason="GCB 1967 I (Ft..Tr, 5 digits from their truncated sums): 1.5 units; "
+                "GCB II (Fs, Ts, transcribed in a public code): 4 units; Brenner's series "
+                "summed (lambda_ser, 8 digits): 1 unit; evaluated at GCB's alpha (h = cosh alpha)",
+            )
+        )
+    metrics.append(
+        Metric(
+            "sphere-plane lambda vs Brenner (1961) Table 1 (info)",
+            float(max(lam_tab)),
+            0.0,
+            None,
+            absolute=True,
+            reason="relative; 7.9e-6 at alpha = 2 (1.4128629 printed vs 1.4128741 summed)",
+        )
+    )
+    # contact constants (info) and the truncation study
+    d5 = 1e-5
+    v5 = bs.sphere_plane(1 + d5)
+    w5 = bs.two_sphere_functions(2 + d5)
+    L5 = math.log(d5)
+    consts = {
+        "Stimson-Jeffery X11A+X12A (xi=1e-5)": (w5["XA11"] + w5["XA12"], 0.645, 5e-4),
+        "lambda - 1/d - (1/5)log(1/d) (d=1e-5)": (v5["lambda"] - 1 / d5 + 0.2 * L5, 0.971, 1e-3),
+        "Ft - (8/15) log d vs GCB -0.9588 (info)": (v5["Ft"] - 8 / 15 * L5, -0.9588, None),
+        "Tt + (1/10) log d vs GCB -0.1895 (info)": (v5["Tt"] + 0.1 * L5, -0.1895, None),
+        "Fr + (2/15) log d vs GCB -0.2526 (info)": (v5["Fr"] + 2 / 15 * L5, -0.2526, None),
+        "Tr - (2/5) log d vs GCB -0.3817 (info)": (v5["Tr"] - 0.4 * L5, -0.3817, None),
+    }
+    for label, (val, refv, tol) in consts.items():
+        metrics.append(
+            Metric(
+                label,
+                float(val),
+                refv,
+                tol,
+                absolute=True,
+                reason="printed to 3 digits (Stimson & Jeffery 1926; Cox & Brenner 1967)"
+                if tol
+                else "GCB's matched-asymptotics constant; the exact series differs by "
+                "0.003-0.011 (the O(delta log delta) remainder at delta = 1e-5 is ~1e-4)",
+            )
+        )
+    gaps = [1e-4, 1e-3, 1e-2, 1e-1, 1.0]
+    trunc = {k: bs.truncation_study(k, gaps) for k in ("two_sphere", "sphere_plane")}
+    for k, st in trunc.items():
+        metrics.append(
+            Metric(
+                f"truncation {k}: max change N -> 2N, gaps 1e-4..1",
+                float(max(st["max_rel_change"])),
+                0.0,
+                1e-8,
+                absolute=True,
+                reason="required 1e-8 relative (floor 1e-3); N = ceil(18/alpha) + 16",
+            )
+        )
+    deltas = np.logspace(-4, 1, 26)
+    curve = [bs.sphere_plane(1 + d) for d in deltas]
+    return CaseResult(
+        metrics=metrics,
+        params={"tol": BISPH_TOL, "n_terms_rule": "ceil(18/alpha) + 16"},
+        data={
+            "s": BISPH_S.tolist(),
+            "block_err": block,
+            "plain_err": plain,
+            "truncation": {
+                k: {key: v[key] for key in ("gap", "n_terms", "max_rel_change")}
+                for k, v in trunc.items()
+            },
+            "plane_delta": deltas.tolist(),
+            "plane": {n: [c[n] for c in curve] for n in bs.SPHERE_PLANE_NAMES},
+            "plane_table_alpha": sp_alpha,
+            "plane_table_units": sp_units,
+        },
     )
 
 
@@ -390,7 +597,15 @@ def free_pair_shear(ctx: RunContext) -> CaseResult:
             1e-3,
             reason="fore-aft symmetry of Stokes flow: the offset is recovered downstream",
         ),
-        Metric("min separation (info)", float(s_ref.min()), float(s_ref.min()), None),
+        Metric(
+            "min separation",
+            float(np.linalg.norm(r_sd, axis=1).min()),
+            float(s_ref.min()),
+            5e-3,
+            absolute=True,
+            reason="closest approach, SD vs BG at the same times: |min|r_SD| - min|r_BG|| "
+            "<= max|r_SD - r_BG|, so the trajectory's 5e-3 bound applies",
+        ),
     ]
     return CaseResult(
         metrics=metrics,
