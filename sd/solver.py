@@ -14,6 +14,7 @@ small dense solve.  All hydrodynamic matrices are in the active component set
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -35,6 +36,9 @@ __all__ = [
     "lubrication_terms",
     "solve",
     "solve_configuration",
+    "sphere_rows",
+    "wall_background",
+    "wall_terms",
     "empty_cell_stress",
     "empty_cell_torque",
     "wall_shear_stress",
@@ -90,17 +94,16 @@ def far_field_mobility(system: System, x: np.ndarray) -> np.ndarray:
 
 def lubrication_terms(
     system: System, x: np.ndarray, n_mobile: int | None = None
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Near-field corrections in the active set: pairs R2B − R2B∞ and sphere–wall terms.
+) -> tuple[np.ndarray, np.ndarray]:
+    """Pair corrections R2B − R2B∞ in the active set.
 
-    ``x`` all spheres; the first ``n_mobile`` (default all) are the mobile ones.
-    Returns (loc, blocks, f_couette): loc (m, 22) the active rows of each term's
-    [F1,F2,T1,T2,S1,S2] entries (−1: not in the set), blocks (m, 22, 22), and the
-    force vector −Σ L_wall v_c of the sphere–wall terms taken relative to the
-    Couette flow (zero without walls).  With walls, only pairs of mobile spheres are
-    lubricated (the wall is a plane for lubrication, :mod:`sd.walls`), and the
-    lubrication search is periodic in x and y only: z-images (at ≥ Lz) are left to
-    the far field, a documented rule for cells with Lz < 2 cut-offs.
+    ``x`` all spheres; the first ``n_mobile`` (default all) are the mobile ones, and only
+    their pairs are lubricated (with walls, the wall is a plane for lubrication: its exact
+    sphere–plane terms come from :func:`wall_terms`).  Returns (loc, blocks): loc
+    (npairs, 22) the active rows of each pair's [F1,F2,T1,T2,S1,S2] entries (−1: not in
+    the set), blocks (npairs, 22, 22).  With walls the pair search is periodic in x and y
+    only: z-images (at ≥ Lz) are left to the far field, a documented rule for cells with
+    Lz < 2 cut-offs.
     """
     from sd.lubrication import lubrication_pairs
 
@@ -116,39 +119,90 @@ def lubrication_terms(
         min_gap=system.lubrication_floor,
         box=cell,
     )
-    loc = pair_locations(pairs, n, where)
-    na = int(where.max()) + 1
-    if system.walls is None:
-        return loc, blocks, np.zeros(na)
-    from sd.walls import wall_lubrication
+    return pair_locations(pairs, n, where), blocks
+
+
+@dataclass
+class WallBackground:
+    """The wall-driven flow of the far field at the mobile spheres (walls only).
+
+    With the walls' generalised velocities v_W prescribed, the far field gives a mobile
+    sphere i the force R_ss (v_i − u_bg,i) with u_bg = M_iW M_WW⁻¹ v_W: the background
+    (velocity, rotation and strain rows; the strain rows hold +E of the background) that
+    the wall forces produce where the sphere is, as M∞ sees it.  ``factor`` is the
+    Cholesky factor of M_WW, ``W`` the wall rows (six per wall sphere), ``u`` u_bg in
+    the active layout (zero on the wall rows).
+    """
+
+    factor: tuple
+    W: np.ndarray
+    u: np.ndarray
+
+
+def sphere_rows(n: int, i: np.ndarray) -> np.ndarray:
+    """Active monolayer rows (U_x, U_y, Ω_z, e1, e2, e3) of spheres ``i`` among n, (..., 6)."""
+    where = position_map(11 * n, active_index(n, True))
+    i = np.asarray(i)
+    return np.stack([where[3 * i], where[3 * i + 1], where[3 * n + 3 * i + 2],
+                     where[6 * n + 5 * i], where[6 * n + 5 * i + 1],
+                     where[6 * n + 5 * i + 2]], axis=-1)
+
+
+def wall_background(M: np.ndarray, w: np.ndarray, n: int, n_mobile: int) -> WallBackground:
+    """u_bg = M_iW M_WW⁻¹ v_W for the mobile spheres (see :class:`WallBackground`)."""
+    W = sphere_rows(n, np.arange(n_mobile, n)).ravel()
+    cf = sla.cho_factor(M[np.ix_(W, W)], lower=False, check_finite=False)
+    g = sla.cho_solve(cf, w[W], check_finite=False)
+    mob = sphere_rows(n, np.arange(n_mobile)).ravel()
+    u = np.zeros(M.shape[0])
+    u[mob] = M[np.ix_(mob, W)] @ g
+    return WallBackground(cf, W, u)
+
+
+def wall_terms(
+    system: System, x: np.ndarray, n_mobile: int, M: np.ndarray, bg: WallBackground
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Exact sphere–plane corrections of the mobile spheres near a wall (:mod:`sd.walls`).
+
+    ``x`` all spheres (mobile first, then the wall rows), ``M`` the active far-field
+    mobility, ``bg`` the wall background (:func:`wall_background`).
+    Returns (loc, blocks, f) as :func:`lubrication_terms`: one 22 × 22 "pair" per near
+    sphere holding w(δ)(R_ex − R_ss) on its (U_x, U_y, Ω_z) rows, and the constant force
+    vector w(δ)[−R_ex v_c − R_ex,E e_c + R_ss u_bg].
+    """
+    from sd.walls import plane_resistance, taper
 
     walls = system.walls
-    idx, wb, _ = wall_lubrication(x[:nm, 1], walls, system.lubrication_floor)
-    if idx.size:
-        # each sphere–wall block as a "pair" whose second sphere is absent (rows -1)
-        wloc = np.full((idx.size, 22), -1, dtype=np.int64)
-        wloc[:, [0, 1, 8]] = np.stack(
-            [where[3 * idx], where[3 * idx + 1], where[3 * n + 3 * idx + 2]], axis=1)
-        wblk = np.zeros((idx.size, 22, 22))
-        sel = np.ix_([0, 1, 8], [0, 1, 8])
-        wblk[:, sel[0], sel[1]] = wb
-        loc, blocks = np.vstack([loc, wloc]), np.concatenate([blocks, wblk])
-    if len(loc) == 0:
-        return loc, blocks, np.zeros(na)
-    # Near-field terms act on the motion relative to the local undisturbed flow, which
-    # between the walls is the Couette flow (u_c(y), Ω_c = −γ̇/2, E_c), not the cell
-    # frame's zero: f = L (v − v_c), with v_c = [u_c | Ω_c | +e_c] in the generalised
-    # layout [U − u∞ | Ω − Ω∞ | −E∞] (u∞ = 0 in the cell frame).
-    full = np.zeros(11 * n)
-    full[0 : 3 * nm : 3] = walls.couette(x[:nm, 1])
-    full[3 * n + 2 : 3 * n + 3 * nm : 3] = -0.5 * walls.shear_rate
-    e_c = np.einsum("mij,ij->m", BASIS, walls.shear_rate * 0.5 * np.array(
-        [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]]))
-    full[6 * n : 6 * n + 5 * nm] = np.tile(e_c, nm)
-    v_c = full[active_index(n, system.monolayer)]
-    f_c = -(_lubrication_sparse(loc, blocks, na) @ v_c)
-    return loc, blocks, f_c
-
+    n = x.shape[0]
+    na = M.shape[0]
+    y = x[:n_mobile, 1]
+    d_lo, d_up = y - 1.0, walls.gap - 1.0 - y
+    upper = d_up < d_lo
+    delta = np.maximum(np.minimum(d_lo, d_up), system.lubrication_floor)
+    wt = taper(delta)
+    near = np.flatnonzero(wt > 0.0)
+    if near.size == 0:
+        return np.zeros((0, 22), dtype=np.int64), np.zeros((0, 22, 22)), np.zeros(na)
+    Rs = sphere_rows(n, near)  # (m, 6)
+    M_iW = M[Rs.ravel()][:, bg.W]  # (6m, nW)
+    Z = sla.cho_solve(bg.factor, M_iW.T, check_finite=False)  # M_WW⁻¹ M_Wi
+    kk_ex, ke_ex = plane_resistance(delta[near], upper[near])
+    loc = np.full((near.size, 22), -1, dtype=np.int64)
+    loc[:, [0, 1, 8]] = Rs[:, :3]
+    blocks = np.zeros((near.size, 22, 22))
+    f = np.zeros(na)
+    sel = np.ix_([0, 1, 8], [0, 1, 8])
+    e3 = 0.5 * walls.shear_rate * math.sqrt(2.0)  # e_3 of E_c in the orthonormal basis
+    for k, i in enumerate(near):
+        r6 = Rs[k]
+        blk = slice(6 * k, 6 * k + 6)
+        S = M[np.ix_(r6, r6)] - M_iW[blk] @ Z[:, blk]
+        R_ss = np.linalg.inv(0.5 * (S + S.T))
+        R_ss = 0.5 * (R_ss + R_ss.T)
+        v_c = np.array([walls.couette(y[i]), 0.0, -0.5 * walls.shear_rate])
+        blocks[k][sel[0], sel[1]] = wt[i] * (kk_ex[k] - R_ss[:3, :3])
+        f[r6[:3]] += wt[i] * (-kk_ex[k] @ v_c - ke_ex[k] * e3 + (R_ss @ bg.u[r6])[:3])
+    return loc, blocks, f
 
 
 def _schur_route(
@@ -315,7 +369,17 @@ def _solve_at(
         F_ext[:, 5] = loads[:, 2]
         F_ext = F_ext.ravel()
     if lubrication:
-        loc, blocks, f_c = lubrication_terms(system, x, n_m)
+        loc, blocks = lubrication_terms(system, x, n_m)
+        f_c = np.zeros(na)
+        if walls is not None:
+            # pair lubrication acts on the motion relative to the wall-driven background
+            # flow (not the cell frame's zero); the exact wall terms relative to Couette
+            bg = wall_background(M, w, n, n_m)
+            if len(loc):
+                f_c -= _lubrication_sparse(loc, blocks, na) @ bg.u
+            wl, wb, wf = wall_terms(system, x, n_m, M, bg)
+            loc, blocks = np.vstack([loc.reshape(-1, 22), wl]), np.concatenate([blocks, wb])
+            f_c += wf
     else:
         loc, blocks, f_c = np.zeros((0, 22)), None, np.zeros(na)
     if route == "auto":

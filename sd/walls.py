@@ -17,26 +17,28 @@ Model (the paper, section 2, Fig 1; Nott & Brady 1994; Singh & Nott 2000):
 * Mixed problem (paper eqs 4–6): the walls' velocities are given and their forces
   unknown, the particles' forces are given and their velocities unknown.  No ambient
   flow is imposed: the walls drive the flow, γ̇ = 2U/H (paper eq 10).
-* Lubrication with the wall (Durlofsky & Brady 1989: "the wall is a plane"): a mobile
-  sphere at gap δ = y − 1 (or H − 1 − y) gets the singular sphere–plane resistance of
-  translation and rotation, relative to the Couette flow u_c(y) = U(2y/H − 1) and
-  Ω_c = −γ̇/2 that satisfies no-slip on both planes.  As forces/torque exerted on the
-  fluid (CONVENTIONS.md), above the lower plane,
+* Exact sphere–wall interaction (Durlofsky & Brady 1989: "the wall is a plane" for the
+  near field).  For a mobile sphere i at gap δ from a plane, the far field alone gives,
+  with the walls' velocities prescribed, the force f_i = R_ss (v_i − u_bg) where
+  R_ss = (M_ii − M_iW M_WW⁻¹ M_Wi)⁻¹ is its resistance next to the wall spheres W and
+  u_bg = M_iW M_WW⁻¹ v_W the wall-driven background flow, both from the same M∞.  The
+  exact sphere–plane result is f_i = R_ex (v_i − v_c) − R_ex,E e_c, with R_ex from
+  :mod:`sd.sphere_plane` (Brenner 1961; O'Neill 1964; Dean & O'Neill 1963; Goldman,
+  Cox & Brenner 1967) and (v_c, e_c) the Couette flow u_c(y) = U(2y/H − 1),
+  Ω_c = −γ̇/2, E_c = γ̇/2 (e_x e_y + e_y e_x), which satisfies no-slip on both planes.
+  The double-counting rule: the difference
 
-      F_y = 6π [1/δ + (1/5) ℓ] U_y                                  (Brenner 1961)
-      F_x = 6π (8/15) ℓ (U_x − u_c) + (4π/5) ℓ (Ω_z − Ω_c)
-      T_z = (4π/5) ℓ (U_x − u_c) + 8π (2/5) ℓ (Ω_z − Ω_c)         (Goldman, Cox &
-                                                              Brenner 1967, I, 2.65, 3.13)
+      R_wall − R_wall,∞ = w(δ) (R_ex − R_ss)        on (U_x, U_y, Ω_z)
+      f_wall            = w(δ) [−R_ex v_c − R_ex,E e_c + R_ss u_bg]
 
-  with ℓ = ln(1/δ); the upper plane is the mirror image (the coupling changes sign). Each
-  singular function taken minus its value at the wall cut-off δ_c so that the
-  correction vanishes continuously there.  This is the double-counting rule: the far
-  field M∞ already holds the sphere's interaction with the wall spheres (regular in
-  δ), so only the singular near-contact terms, which no far-field sum produces, are
-  added.  The regular O(1) parts of the exact sphere–plane functions are left to the
-  bumpy wall's far field; the ``free_sphere_wall`` case measures what that costs
-  against Goldman, Cox & Brenner.  No pair lubrication is used between a mobile
-  sphere and a wall sphere (the paper treats the wall as a plane for lubrication).
+  is added (R_wall,∞ = R_ss − R_alone is the wall interaction M∞ already holds through
+  the wall spheres, R_wall = R_ex − R_alone the exact one), so that a lone sphere near
+  the wall feels exactly the plane wall.  The taper w(δ) = 1 for δ ≤ δ₁, a half cosine
+  down to 0 at δ_c (``WALL_INNER``, ``WALL_CUTOFF``) makes the correction vanish away
+  from the wall, where the bumpy wall is left as the paper has it.  Pair lubrication
+  between a mobile sphere and a wall sphere is not used (the wall is a plane for
+  lubrication), and pair lubrication between mobile spheres acts on the motion relative
+  to the Couette flow.
 """
 
 from __future__ import annotations
@@ -51,16 +53,20 @@ __all__ = [
     "DEFAULT_FLUID_LAYER",
     "DEFAULT_DEPTH",
     "WALL_CUTOFF",
-    "wall_lubrication",
+    "WALL_INNER",
+    "plane_resistance",
+    "taper",
 ]
 
 #: Default thickness of the pure-fluid layer below the lower wall (units of a), from the
 #: ``wall_cell_z`` case: the probe profile between the walls does not change with it.
-DEFAULT_FLUID_LAYER = 10.0
+DEFAULT_FLUID_LAYER = 40.0
 #: Default z period of the cell (units of a), see the ``wall_cell_z`` case.
-DEFAULT_DEPTH = 4.0
-#: Sphere–plane lubrication acts for gaps δ < WALL_CUTOFF (units of a).
-WALL_CUTOFF = 2.5
+DEFAULT_DEPTH = 8.0
+#: The exact sphere–plane correction acts fully for gaps δ ≤ WALL_INNER and is tapered
+#: to zero at δ = WALL_CUTOFF (units of a); see the ``free_sphere_wall`` case.
+WALL_INNER = 2.0
+WALL_CUTOFF = 4.0
 
 
 def _num(name: str, value: object) -> float:
@@ -192,54 +198,50 @@ class Walls:
 
 
 # -------------------------------------------------------------------------------------
-# Sphere–plane lubrication (singular terms, minus their value at the cut-off)
+# Exact sphere–plane resistance in the cell's coordinates
 # -------------------------------------------------------------------------------------
 
 
-def _singular(delta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """1/δ + (1/5) ln(1/δ) (normal) and ln(1/δ) (tangential), minus their values at δ_c."""
+def taper(delta: np.ndarray) -> np.ndarray:
+    """w(δ): 1 for δ ≤ WALL_INNER, half cosine to 0 at WALL_CUTOFF, 0 beyond."""
     d = np.asarray(delta, dtype=float)
-    dc = WALL_CUTOFF
-    normal = (1.0 / d + 0.2 * np.log(1.0 / d)) - (1.0 / dc + 0.2 * math.log(1.0 / dc))
-    tang = np.log(dc / d)
-    return normal, tang
+    s = np.clip((d - WALL_INNER) / (WALL_CUTOFF - WALL_INNER), 0.0, 1.0)
+    return 0.5 * (1.0 + np.cos(math.pi * s))
 
 
-def wall_lubrication(
-    y: np.ndarray, walls: Walls, floor: float = 1e-6
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Sphere–plane lubrication blocks of the mobile spheres (monolayer set).
+def plane_resistance(delta: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Exact resistance of a sphere at gap δ from a plane, in the cell's coordinates.
 
-    For sphere centres at heights ``y`` (n,), returns ``(idx, L, vc)``: the indices of
-    the spheres within :data:`WALL_CUTOFF` of a plane, their 3 × 3 resistance blocks
-    acting on (U_x, U_y, Ω_z) (forces/torque exerted on the fluid; symmetric positive
-    semi-definite), and the Couette kinematics (u_c, 0, Ω_c) they are relative to.
-    Gaps below ``floor`` are evaluated at the floor.  Both planes are summed.
+    Returns (R_KK (n, 3, 3), R_KE (n, 3)): forces/torque (F_x, F_y, T_z) exerted on the
+    fluid (CONVENTIONS.md) per unit (U_x, U_y, Ω_z) relative to the wall flow, and per
+    unit of the shear strain component e_3 = (E_xy + E_yx)/√2 (generalised velocity −e).
+    From Goldman, Cox & Brenner's functions (their (x, y, z), z normal, is our
+    (x, −z, y) above the lower plane; their forces act on the sphere):
+    F_x = −6π Ft U_x + 6π Fr Ω_z, T_z = 8π Tt U_x − 8π Tr Ω_z, F_y = 6π Fn U_y; and the
+    sphere held fixed in the shear (F = 6π h S Fs, T = 4π S Ts) fixes the strain column
+    R_xE = √2 (6π h Fs + 6π h Ft + 3π Fr), R_zE = −√2 (4π Ts + 8π h Tt + 4π Tr), which
+    vanish for an isolated sphere.  The upper plane is the mirror y → −y (U_y, Ω_z and
+    e_3 change sign).
     """
-    y = np.asarray(y, dtype=float)
-    n = y.size
-    blocks = np.zeros((n, 3, 3))
-    near = np.zeros(n, dtype=bool)
-    for plane, sgn in ((0.0, 1.0), (walls.gap, -1.0)):
-        delta = sgn * (y - plane) - 1.0
-        m = delta < WALL_CUTOFF
-        if not m.any():
-            continue
-        near |= m
-        dn, lt = _singular(np.maximum(delta[m], floor))
-        b = np.zeros((int(m.sum()), 3, 3))
-        b[:, 1, 1] = 6 * math.pi * dn
-        b[:, 0, 0] = 6 * math.pi * (8.0 / 15.0) * lt
-        b[:, 2, 2] = 8 * math.pi * (2.0 / 5.0) * lt
-        # coupling T_z <- U_x and F_x <- Ω_z: 6π (2/15) = 8π (1/10) = 4π/5 (reciprocal
-        # theorem).  GCB's (x, y, z) with z normal is our (x, −z, y): their rolling torque
-        # T_y = 8π Tt U > 0 on a sphere translating +x is our T_z < 0 on the sphere, so
-        # the torque it exerts on the fluid is +(4π/5) ℓ U_x above the lower wall; the
-        # upper wall is the mirror y -> −y, which flips Ω_z and hence the coupling.
-        b[:, 0, 2] = b[:, 2, 0] = sgn * (4.0 * math.pi / 5.0) * lt
-        blocks[m] += b
-    idx = np.flatnonzero(near)
-    vc = np.zeros((idx.size, 3))
-    vc[:, 0] = walls.couette(y[idx])
-    vc[:, 2] = -0.5 * walls.shear_rate
-    return idx, blocks[idx], vc
+    from sd.sphere_plane import resistance
+
+    d = np.asarray(delta, dtype=float)
+    Ft, Tt, Fr, Tr, Fs, Ts, Fn = resistance(d).T[:7]
+    h = 1.0 + d
+    pi = math.pi
+    kk = np.zeros((d.size, 3, 3))
+    kk[:, 0, 0] = -6 * pi * Ft
+    kk[:, 1, 1] = 6 * pi * Fn
+    kk[:, 2, 2] = -8 * pi * Tr
+    # reciprocal theorem: 6π Fr = 8π Tt; use the mean of the two exact solutions
+    c = 0.5 * (6 * pi * Fr + 8 * pi * Tt)
+    kk[:, 0, 2] = kk[:, 2, 0] = c
+    ke = np.zeros((d.size, 3))
+    ke[:, 0] = math.sqrt(2) * (6 * pi * h * Fs + 6 * pi * h * Ft + 3 * pi * Fr)
+    ke[:, 2] = -math.sqrt(2) * (4 * pi * Ts + 8 * pi * h * Tt + 4 * pi * Tr)
+    up = np.asarray(upper, dtype=bool)
+    if up.any():
+        D = np.array([1.0, -1.0, -1.0])
+        kk[up] = kk[up] * D[None, :, None] * D[None, None, :]
+        ke[up] = -ke[up] * D[None, :]
+    return kk, ke

@@ -9,14 +9,13 @@ reference/data/sphere_wall_resistance_GCB1967.csv), positive dissipation.
 from __future__ import annotations
 
 import math
-import re
 
 import numpy as np
 import pytest
 
 import sd
 from sd.solver import empty_cell_stress, far_field_mobility, lubrication_terms
-from sd.walls import WALL_CUTOFF, wall_lubrication
+from sd.walls import WALL_CUTOFF, WALL_INNER, plane_resistance, taper
 
 W = sd.Walls()  # the paper's cell: H = 40, U = 1, Lx = 80, touching wall spheres
 
@@ -131,87 +130,81 @@ def test_rows_move_at_the_wall_speed() -> None:
     assert empty_cell_stress(W, 0.13) > 0.0
 
 
-# -- sphere-plane lubrication --------------------------------------------------------------
-def _gcb_asymptotes() -> dict[str, float]:
-    """ln(δ) coefficients of Ft, Tt, Fr, Tr from the published table's header (GCB I)."""
-    from reference.two_sphere import reference_data_dir
-
-    head = (reference_data_dir() / "sphere_wall_resistance_GCB1967.csv").read_text()
-    out = {}
-    for name in ("Ft", "Tt", "Fr", "Tr"):
-        m = re.search(rf"{name} ~ \(?(-?)\(?(\d+)/(\d+)\)? ln", head)
-        out[name] = (-1.0 if m.group(1) else 1.0) * int(m.group(2)) / int(m.group(3))
-    return out
+# -- exact sphere-plane correction -----------------------------------------------------------
+def test_taper_is_continuous() -> None:
+    """The correction's weight is 1 inside WALL_INNER and reaches 0 at WALL_CUTOFF."""
+    d = np.array([0.0, WALL_INNER, 0.5 * (WALL_INNER + WALL_CUTOFF), WALL_CUTOFF, 10.0])
+    assert taper(d).tolist() == pytest.approx([1.0, 1.0, 0.5, 0.0, 0.0], abs=1e-15)
 
 
-def test_wall_lubrication_matches_the_published_asymptotes() -> None:
-    """d(block)/d ln(1/δ) equals the GCB / Brenner near-contact coefficients.
+def test_plane_resistance_far_from_the_plane_is_the_lone_sphere() -> None:
+    """Far from the plane the exact blocks tend to the isolated sphere's: 6π, 6π, 8π on the
+    diagonal, no coupling, no force from the strain (the wall-effect terms decay as
+    (a/h), (a/h)^3 ... (Faxén; Brenner): 5 % at h = 21 for the parallel drag).  The
+    mirror image (upper plane) flips only the couplings.  Fails on a sign or normalisation
+    error in the map from Goldman-Cox-Brenner's functions to the cell's coordinates."""
+    kk, ke = plane_resistance(np.array([20.0, 20.0]), np.array([False, True]))
+    iso = np.diag([6 * math.pi, 6 * math.pi, 8 * math.pi])
+    for k in range(2):
+        assert np.abs(kk[k] - iso).max() < 0.1 * 6 * math.pi
+        assert np.allclose(kk[k], kk[k].T)
+        assert np.abs(ke[k]).max() < 0.05 * 6 * math.pi
+    D = np.diag([1.0, -1.0, -1.0])
+    kk, ke = plane_resistance(np.array([0.3, 0.3]), np.array([False, True]))
+    assert np.allclose(D @ kk[0] @ D, kk[1]) and np.allclose(-D @ ke[0], ke[1])
+    assert np.linalg.eigvalsh(kk[0]).min() > 0.0
 
-    Independent reference: Goldman, Cox & Brenner (1967) eqs 2.65, 3.13 (Ft ~ (8/15) ln δ,
-    Tt ~ -(1/10) ln δ, Fr ~ -(2/15) ln δ, Tr ~ (2/5) ln δ in their normalisation
-    F = 6π(U Ft + Ω Fr), T = 8π(U Tt + Ω Tr), hydrodynamic force on the sphere, z normal)
-    and Brenner's (1961) 1/δ + (1/5) ln(1/δ).  Mapping: their (x, y, z) = our (x, -z, y)
-    and our blocks are minus the hydrodynamic force/torque, so F_x <- U_x = -6π Ft,
-    F_x <- Ω_z = +6π Fr, T_z <- U_x = +8π Tt, T_z <- Ω_z = -8π Tr (sd/walls.py).  A wrong
-    coefficient or coupling sign fails; tolerance 1e-12 (exact arithmetic).
+
+def test_lone_sphere_near_the_wall_is_the_plane_wall_result() -> None:
+    """A force- and torque-free sphere within δ <= WALL_INNER of the lower wall moves as
+    next to a plane wall in shear: Goldman, Cox & Brenner (1967), the shared table.
+
+    The bumpy far field is removed for a lone sphere by construction of the correction, so
+    this checks its plumbing — R_ss and u_bg from M∞, the Couette terms, the strain column,
+    the map of GCB's functions — and sd.sphere_plane against the published table.  Any
+    sign or term wrong moves U/(γh) by O(1) %; tolerance 2e-3: the table's 4-5 digits,
+    propagated through the 2 × 2 solve for (U, Ω).
     """
-    g = _gcb_asymptotes()
-    d1, d2 = 1e-3, 1e-4
-    _, b1, _ = wall_lubrication(np.array([1 + d1, W.gap - 1 - d1]), W)
-    _, b2, _ = wall_lubrication(np.array([1 + d2, W.gap - 1 - d2]), W)
-    dl = math.log(d1 / d2)  # increase of ln(1/δ)
-    slope = (b2 - b1) / dl
-    lo, up = slope
-    # lower wall: translation x, rotation z, coupling
-    # slopes per ln(1/δ) = -ln δ, so each sign flips once more
-    assert lo[0, 0] == pytest.approx(6 * math.pi * g["Ft"], rel=1e-12)
-    assert lo[2, 2] == pytest.approx(8 * math.pi * g["Tr"], rel=1e-12)
-    assert lo[2, 0] == pytest.approx(-8 * math.pi * g["Tt"], rel=1e-12)
-    assert lo[0, 2] == pytest.approx(-6 * math.pi * g["Fr"], rel=1e-12)
-    assert lo[1, 1] == pytest.approx(6 * math.pi * (1 / d2 - 1 / d1) / dl + 6 * math.pi / 5,
-                                     rel=1e-12)
-    # upper wall: mirror image y -> -y flips the coupling only
-    # (δ = H - y - 1 loses ~1e-15/δ relative to round-off at the upper wall: rtol 1e-9)
-    assert np.allclose(up * np.array([[1, 1, -1], [1, 1, 1], [-1, 1, 1]]), lo, rtol=1e-9)
+    from benchmarks.cases.walls import gcb_free_sphere
 
-
-def test_wall_lubrication_vanishes_at_the_cutoff_and_is_psd() -> None:
-    """The correction is continuous (→ 0) at δ_c and positive semi-definite inside it.
-
-    Can fail: a wrong subtraction constant leaves a jump at δ_c; a coupling larger than
-    the geometric mean of the diagonal entries (e.g. a wrong prefactor) makes it indefinite.
-    """
-    y = np.array([1 + WALL_CUTOFF - 1e-9, 1 + 1e-3, 1 + 0.5, W.gap - 1.2])
-    idx, blocks, _ = wall_lubrication(y, W)
-    assert idx.tolist() == [0, 1, 2, 3]
-    assert np.abs(blocks[0]).max() < 1e-6
-    for b in blocks:
-        assert np.allclose(b, b.T)
-        assert np.linalg.eigvalsh(b).min() > -1e-12
-    idx, _, _ = wall_lubrication(np.array([1 + WALL_CUTOFF + 1e-9]), W)
-    assert idx.size == 0
+    ref = gcb_free_sphere()
+    g = W.shear_rate
+    for h, U, Om in zip(ref["h"], ref["U"], ref["Omega"], strict=True):
+        if h - 1.0 > WALL_INNER:
+            continue
+        st = sd.solve(sd.System(spheres=[sd.Sphere((41.0, float(h)))], walls=W))
+        assert (st.sphere_velocity[0, 0] + W.speed) / (g * h) == pytest.approx(U, abs=2e-3)
+        assert st.sphere_omega[0] / g == pytest.approx(Om, abs=2e-3)
 
 
 def test_grand_resistance_with_walls_is_spd(rng: np.random.Generator) -> None:
     """R = M∞⁻¹ (general LU inverse) + pair and sphere–wall terms is SPD near the walls.
 
-    Can fail: an indefinite near-wall block, or one added at the wrong rows, gives a
-    negative eigenvalue or an asymmetric matrix (LU inverse: no mirroring).
+    Can fail: an indefinite wall correction (R_ex − R_ss with the bumpy far field larger
+    than the exact resistance), or one added at the wrong rows, gives a negative
+    eigenvalue or an asymmetric matrix (LU inverse: no mirroring).
     """
     import scipy.linalg as sla
 
+    from sd.assembly import add_pair_blocks
+    from sd.solver import wall_background, wall_terms
+
     for _ in range(2):
-        ys = rng.uniform(1.001, 3.0, 6)
+        ys = rng.uniform(1.001, 1.0 + WALL_CUTOFF, 6)
         ys[3:] = W.gap - ys[3:]
         spheres = [sd.Sphere((6.5 * k + 3.0, y)) for k, y in enumerate(ys)]
         system = sd.System(spheres=spheres, walls=W)
         x = np.vstack([system.sphere_positions(), W.wall_positions(0.0)])
-        R = sla.inv(far_field_mobility(system, x))
-        loc, blocks, _ = lubrication_terms(system, x, len(spheres))
-        assert len(loc) == 6  # every sphere is within the wall cut-off
-        from sd.assembly import add_pair_blocks
-
-        add_pair_blocks(R, loc, blocks)
+        M = far_field_mobility(system, x)
+        R = sla.inv(M)
+        loc, blocks = lubrication_terms(system, x, len(spheres))
+        if len(loc):
+            add_pair_blocks(R, loc, blocks)
+        w = np.zeros(M.shape[0])  # the correction's matrix part does not depend on w
+        bg = wall_background(M, w, x.shape[0], len(spheres))
+        wl, wb, _ = wall_terms(system, x, len(spheres), M, bg)
+        assert len(wl) == 6  # every sphere is within the wall cut-off
+        add_pair_blocks(R, wl, wb)
         assert np.abs(R - R.T).max() < 1e-9 * np.abs(R).max()
         assert np.linalg.eigvalsh(0.5 * (R + R.T)).min() > 0.0
 

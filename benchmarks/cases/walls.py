@@ -1,0 +1,312 @@
+"""The paper's wall cell (issue 8): z model, empty cell, sphere near a wall, fiber far from walls.
+
+* ``wall_cell_z``: the z period Lz and the fluid layer decided by measurement — the probe
+  profile of the particle-free cell (effective shear rate, apparent wall position, linearity)
+  and the period of a mid-gap fiber against the unbounded SD result at the measured local
+  shear rate (does the fiber see its z-images?).
+* ``wall_cell_empty``: η_r = 1 of the particle-free cell through the solver, the probe
+  profile against the Couette flow.
+* ``free_sphere_wall``: a force- and torque-free sphere near one wall in the cell against
+  Goldman, Cox & Brenner (1967) (the shared table), as a function of h/a.
+* ``wall_fiber_far``: one fiber at mid-gap, H = 40, 80, 160: period against the unbounded SD
+  period at the measured local shear rate.
+* ``wall_cell_performance``: one solve of the paper's cell with a fiber, and with 300 spheres.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import trapezoid
+
+import sd
+from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
+from sd.solver import solve_configuration
+from sd.walls import DEFAULT_DEPTH, DEFAULT_FLUID_LAYER
+
+
+def _probe(walls: sd.Walls, y: float, x: float | None = None) -> tuple[float, float]:
+    """(U_x, Ω_z) of a force- and torque-free probe sphere at height y (lubricated)."""
+    x0 = 0.5 * walls.length + 1.0 if x is None else x
+    st = sd.solve(sd.System(spheres=[sd.Sphere((x0, y))], walls=walls))
+    return float(st.sphere_velocity[0, 0]), float(st.sphere_omega[0])
+
+
+def profile_fit(walls: sd.Walls, ys: np.ndarray) -> dict[str, float]:
+    """Straight-line fit of the probe velocity between the walls.
+
+    Returns the effective shear rate over the nominal 2U/H, the largest deviation from the
+    line (units of U), and the apparent lower wall position y0 where the line reaches −U.
+    """
+    u = np.array([_probe(walls, y)[0] for y in ys])
+    g, c = np.polyfit(ys, u, 1)
+    return {
+        "gamma_ratio": float(g / walls.shear_rate),
+        "residual": float(np.abs(u - (g * ys + c)).max()),
+        "y0": float((-walls.speed - c) / g),
+        "u": u.tolist(),
+    }
+
+
+def local_shear(walls: sd.Walls, y: float, half: float = 5.0) -> float:
+    """The cell's shear rate at height y from two probes at y ± half."""
+    return (_probe(walls, y + half)[0] - _probe(walls, y - half)[0]) / (2 * half)
+
+
+def _period(omega_of_theta, n: int = 13) -> float:
+    """Rotation period ∫ dθ/|Ω(θ)| over 2π of a fore-aft symmetric body from Ω(θ) on [0, π].
+
+    The periodic trapezoid rule converges exponentially; 13 angles give the period of an
+    a_r = 4 chain to < 3e-4 (checked against 49 angles)."""
+    th = np.linspace(0.0, math.pi, n)
+    om = np.array([omega_of_theta(t) for t in th])
+    return float(2.0 * trapezoid(1.0 / np.abs(om), th))
+
+
+def unbounded_period(n_spheres: int) -> float:
+    """γ̇T of a chain in unbounded simple shear (lubricated SD), from Ω(θ) quadrature."""
+    return _period(lambda t: sd.solve(sd.System(fibers=[sd.Fiber(n_spheres, (0.0, 0.0), t)]))
+                   .fiber_omega[0])
+
+
+def cell_period(walls: sd.Walls, n_spheres: int, yc: float) -> float:
+    """Period of a chain held at centroid height yc (Ω(θ) quadrature; no migration)."""
+    xc = 0.5 * walls.length
+    return _period(lambda t: sd.solve(sd.System(fibers=[sd.Fiber(n_spheres, (xc, yc), t)],
+                                                walls=walls)).fiber_omega[0])
+
+
+@register(
+    "wall_cell_z",
+    suite="quick",
+    solver="sd wall cell (rows of wall spheres, Ewald, fluid layer), lubricated",
+    reference="Couette flow between planes (linear, gamma = 2U/H); unbounded SD period of "
+    "the same chain at the measured local shear rate",
+    description="The z period Lz and the fluid layer decided by measurement: probe profile "
+    "of the empty cell and isolation of a mid-gap fiber.",
+)
+def wall_cell_z(ctx: RunContext) -> CaseResult:
+    """Scan Lz and the fluid layer; report slip, linearity and the fiber's image effect."""
+    full = ctx.suite == "full"
+    depths = [2.5, 4.0, 8.0, 16.0, 32.0] + ([64.0] if full else [])
+    layers = [2.0, 10.0, 40.0]
+    ys = np.linspace(8.0, 32.0, 7)
+    scan = []
+    for lz in depths:
+        for layer in layers:
+            fit = profile_fit(sd.Walls(depth=lz, fluid_layer=layer), ys)
+            scan.append({"depth": lz, "fluid_layer": layer, **fit})
+        ctx.progress(f"profile Lz = {lz}")
+    fibers = []
+    chains = (2, 4, 8) if full else (4,)
+    for n in chains:
+        Tu = unbounded_period(n)
+        for H in (40.0, 160.0):
+            for lz in depths:
+                w = sd.Walls(gap=H, depth=lz, fluid_layer=DEFAULT_FLUID_LAYER)
+                g = local_shear(w, 0.5 * H)
+                T = cell_period(w, n, 0.5 * H)
+                fibers.append({"n": n, "gap": H, "depth": lz, "gamma_local": g,
+                               "ratio": T * g / Tu})
+        ctx.progress(f"fiber a_r = {n}")
+    metrics = []
+    for r in scan:
+        metrics.append(Metric(
+            f"γ_eff/γ Lz={r['depth']:g} layer={r['fluid_layer']:g}", r["gamma_ratio"], 1.0,
+            None, reason="information: wall slip of the bumpy wall (1 = plane wall)"))
+    default = next(r for r in scan if r["depth"] == DEFAULT_DEPTH
+                   and r["fluid_layer"] == DEFAULT_FLUID_LAYER)
+    metrics.append(Metric(
+        "default cell: deviation from a straight line / U", default["residual"], 0.0, 1e-4,
+        absolute=True,
+        reason="Stokes flow between walls periodic in x is linear in y up to terms decaying "
+        "as exp(-2π d/spacing) (< 1e-5 at d >= 8 from the rows); 1e-4 U allows the Ewald "
+        "tolerance (1e-6 relative) times the wall forces"))
+    metrics.append(Metric(
+        "default cell: apparent lower wall y0", default["y0"], 0.0, None,
+        reason="information: where the fitted profile reaches -U (plane wall: y0 = 0)"))
+    for f in fibers:
+        ok = f["n"] == 4 and f["gap"] == 160.0 and f["depth"] == DEFAULT_DEPTH
+        metrics.append(Metric(
+            f"T·γ_loc/T_unb a_r={f['n']} H={f['gap']:g} Lz={f['depth']:g}", f["ratio"], 1.0,
+            0.01 if ok else None,
+            reason="isolated fiber at the default Lz, far from the walls: the issue's 1 % "
+            "(unbounded SD at the same local shear)" if ok else
+            "information: the fiber's z-images (small Lz) and the walls (H = 40)"))
+    return CaseResult(
+        metrics=metrics,
+        params={"depths": depths, "fluid_layers": layers, "probe_y": ys.tolist(),
+                "default_depth": DEFAULT_DEPTH, "default_fluid_layer": DEFAULT_FLUID_LAYER},
+        data={"profile_scan": scan, "fiber_scan": fibers},
+    )
+
+
+@register(
+    "wall_cell_empty",
+    suite="quick",
+    solver="sd wall cell, no particles (general solver path) and probe spheres",
+    reference="eta_r = 1 by definition (normalised by a separate particle-free solve); "
+    "Couette flow u = U(2y/H - 1)",
+    description="Particle-free cell: relative viscosity, wall forces and the probe profile.",
+)
+def wall_cell_empty(ctx: RunContext) -> CaseResult:
+    """η_r of the empty cell at several times and the probe profile against Couette."""
+    w = sd.Walls()
+    etas = []
+    for t in (0.0, 0.25, 0.7):
+        st = solve_configuration(sd.System(walls=w), np.zeros((0, 2)), np.zeros(0), True, t=t)
+        etas.append(st.viscosity)
+    ys = np.linspace(1.5, w.gap - 1.5, 21)
+    probe = np.array([_probe(w, y) for y in ys])
+    couette = w.couette(ys)
+    mid = np.abs(probe[w.gap / 2 == ys, 0]).max() if np.any(ys == w.gap / 2) else abs(
+        _probe(w, w.gap / 2)[0])
+    return CaseResult(
+        metrics=[
+            Metric("max |η_r − 1| (t = 0, 0.25, 0.7)", float(np.abs(np.array(etas) - 1).max()),
+                   0.0, 1e-10, absolute=True,
+                   reason="consistency of the solver's wall-force path with the dedicated "
+                   "particle-free solve; round-off of 480-row dense solves"),
+            Metric("probe at mid-gap U/U_wall", mid, 0.0, 1e-12, absolute=True,
+                   reason="exact: the cell is invariant under rotation by π about a mid-gap "
+                   "point (rows aligned at t = 0), which reverses the probe's velocity"),
+            Metric("max |u_probe − u_Couette| / U", float(np.abs(probe[:, 0] - couette).max()),
+                   0.0, None, reason="information: the bumpy, leaky wall slips; largest next "
+                   "to the rows"),
+        ],
+        params={"gap": w.gap, "length": w.length, "depth": w.depth,
+                "fluid_layer": w.fluid_layer},
+        data={"y": ys.tolist(), "u_probe": probe[:, 0].tolist(),
+              "omega_probe": probe[:, 1].tolist(), "u_couette": couette.tolist()},
+    )
+
+
+def gcb_free_sphere() -> dict[str, np.ndarray]:
+    """Free-sphere velocity near a plane in shear from the GCB (1967) table.
+
+    Force- and torque-free sphere at height h in u = γ y (wall at rest): with the table's
+    F = 6π(U Ft + Ω Fr) + 6π h γ Fs = 0 and T = 8π(U Tt + Ω Tr) + 4π γ Ts = 0 (their
+    rotation about +y is our −z): U/(γh) and Ω_z/γ.
+    """
+    from reference.two_sphere import reference_data_dir
+
+    path = reference_data_dir() / "sphere_wall_resistance_GCB1967.csv"
+    rows = [ln.split(",") for ln in path.read_text().splitlines()
+            if ln.strip() and not ln.startswith("#")][1:]
+    tab = np.array([[float(v) if v else np.nan for v in r[:7]] for r in rows])
+    tab = tab[np.isfinite(tab[:, 0])]
+    h, Ft, Tt, Fr, Tr, Fs, Ts = tab.T
+    U = np.empty(h.size)
+    W = np.empty(h.size)
+    for i in range(h.size):
+        u, om = np.linalg.solve([[Ft[i], Fr[i]], [Tt[i], Tr[i]]], [-h[i] * Fs[i], -Ts[i] / 2])
+        U[i], W[i] = u / h[i], -om
+    return {"h": h, "U": U, "Omega": W}
+
+
+@register(
+    "free_sphere_wall",
+    suite="quick",
+    solver="sd wall cell with the exact sphere-plane correction (sd.walls, sd.sphere_plane)",
+    reference="Goldman, Cox & Brenner (1967) free sphere near a plane in shear (shared table)",
+    description="Force- and torque-free sphere near the lower wall: U/(γh), Ω/γ against GCB.",
+)
+def free_sphere_wall(ctx: RunContext) -> CaseResult:
+    """Deviation from GCB with h/a, for the default cell and other spacings / Lz."""
+    ref = gcb_free_sphere()
+    cells = {"default": sd.Walls(), "Lz=2.5": sd.Walls(depth=2.5), "Lz=16": sd.Walls(depth=16.0),
+             "spacing=2.5": sd.Walls(spacing=2.5)}
+    if ctx.suite != "full":
+        cells = {k: cells[k] for k in ("default", "Lz=16")}
+    out = {}
+    metrics = []
+    for name, w in cells.items():
+        g = w.shear_rate
+        res = []
+        for h in ref["h"]:
+            u, om = _probe(w, float(h), x=0.5 * w.length + 0.5 * w.spacing)
+            res.append(((u + w.speed) / (g * h), om / g))
+        res = np.array(res)
+        out[name] = {"U": res[:, 0].tolist(), "Omega": res[:, 1].tolist()}
+        for i, h in enumerate(ref["h"]):
+            near = h - 1.0 <= 2.0  # inside WALL_INNER: the exact correction acts fully
+            check = near and name == "default"
+            for q, col in (("U/(γh)", 0), ("Ω/γ", 1)):
+                refv = ref["U" if col == 0 else "Omega"][i]
+                metrics.append(Metric(
+                    f"{name} h={h:.4g} {q}", float(res[i, col]), float(refv),
+                    2e-3 if check else None,
+                    reason="inside the inner cut-off the sphere feels the exact plane wall: "
+                    "checks the double-counting plumbing (R_ss, u_bg, Couette terms) and "
+                    "sd.sphere_plane; 2e-3 = the table's 4-5 printed digits on U, Ω solved "
+                    "from 6 entries" if check else
+                    "information: beyond δ = 2 the bumpy wall's far field (slip) decides"))
+    return CaseResult(metrics=metrics, params={"cells": list(cells)},
+                      data={"h": ref["h"].tolist(), "gcb_U": ref["U"].tolist(),
+                            "gcb_Omega": ref["Omega"].tolist(), "sd": out})
+
+
+@register(
+    "wall_fiber_far",
+    suite="quick",
+    solver="sd wall cell, one lubricated chain at mid-gap (Ω(θ) quadrature)",
+    reference="unbounded lubricated SD period of the same chain at the cell's measured "
+    "local shear rate",
+    description="Fiber far from the walls: H = 40, 80, 160.",
+)
+def wall_fiber_far(ctx: RunContext) -> CaseResult:
+    """T·γ_loc / T_unbounded for a_r = 2, 4 at mid-gap."""
+    chains = (2, 4)
+    gaps = (40.0, 80.0, 160.0)
+    metrics, rows = [], []
+    for n in chains:
+        Tu = unbounded_period(n)
+        for H in gaps:
+            w = sd.Walls(gap=H)
+            g = local_shear(w, 0.5 * H)
+            ratio = cell_period(w, n, 0.5 * H) * g / Tu
+            rows.append({"n": n, "gap": H, "ratio": ratio, "gamma_local": g})
+            metrics.append(Metric(
+                f"T·γ_loc/T_unb a_r={n} H={H:g}", ratio, 1.0, 0.01 if H == gaps[-1] else None,
+                reason="issue: within 1 % at the largest H (walls 80a away; the residual is "
+                "the fiber's z-images at the default Lz, see wall_cell_z)" if H == gaps[-1]
+                else "information: wall effect at smaller H"))
+        ctx.progress(f"a_r = {n}")
+    return CaseResult(metrics=metrics, params={"gaps": list(gaps), "chains": list(chains)},
+                      data={"rows": rows})
+
+
+@register(
+    "wall_cell_performance",
+    suite="quick",
+    solver="sd.solve in the wall cell (H = 40, Lx = 80: 80 wall spheres)",
+    reference="issue targets: fiber of 4 <= 0.05 s; 300 free spheres <= 0.5 s (2 cores)",
+    description="Wall-clock time of one lubricated solve of the paper's cell.",
+)
+def wall_cell_performance(ctx: RunContext) -> CaseResult:
+    """Best of 3 (fiber) and of 2 (300 spheres) solves."""
+    w = sd.Walls()
+    fib = sd.System(fibers=[sd.Fiber(4, (40.0, 5.0), 0.3)], walls=w)
+    sd.solve(fib)
+    t_fib = best_time(lambda: sd.solve(fib), 3)
+    rng = np.random.default_rng(7)
+    pts: list[np.ndarray] = []
+    while len(pts) < 300:
+        p = rng.uniform([0.0, 1.05], [w.length, w.gap - 1.05])
+        if all(math.hypot(d[0] - w.length * round(d[0] / w.length), d[1]) > 2.05
+               for d in (p - q for q in pts)):
+            pts.append(p)
+    many = sd.System(spheres=[sd.Sphere(tuple(p)) for p in pts], walls=w)
+    sd.solve(many)
+    t_many = best_time(lambda: sd.solve(many), 2)
+    return CaseResult(
+        metrics=[
+            Metric("one solve, fiber of 4 + walls [s]", t_fib, 0.05, 0.0, bound=True, unit="s",
+                   reason="issue target (one step of the cell)"),
+            Metric("one solve, 300 spheres + walls [s]", t_many, 0.5, 0.0, bound=True,
+                   unit="s", reason="issue target"),
+        ],
+        params={"n_wall_spheres": 2 * w.n_per_wall},
+        data={"t_fiber": t_fib, "t_300": t_many},
+    )
