@@ -50,11 +50,12 @@ def _metric_rows(case: dict[str, Any]) -> list[list[str]]:
 
 
 #: Reading order of the report: the first SD comparison, then the hydrodynamics from
-#: two spheres up, periodic sums, solver checks, speed, and the FEM reference.
+#: two spheres up, periodic sums, solver checks, speed, the FEM and BEM references, and
+#: the paper's wall cell.
 SECTION_ORDER = (
-    "jeffery_unbounded", "timestep_convergence", "two_sphere", "rigid_doublet", "free_pair",
-    "lubrication_floor", "ewald", "zick_homsy", "monolayer", "resistance_spd", "performance",
-    "start_up", "fem_",
+    "jeffery_unbounded", "timestep_convergence", "two_sphere", "bispherical", "rigid_doublet",
+    "free_pair", "lubrication_floor", "ewald", "zick_homsy", "monolayer", "resistance_spd",
+    "performance", "start_up", "fem_", "bem", "wall_cell", "free_sphere_wall", "wall_",
 )
 
 

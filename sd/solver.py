@@ -88,7 +88,8 @@ def far_field_mobility(system: System, x: np.ndarray) -> np.ndarray:
         return grand_mobility(x, components=idx)
     from sd.ewald import ewald_mobility  # periodic far field (Beenakker 1986)
 
-    M = ewald_mobility(x, system.cell, components="monolayer" if system.monolayer else None)
+    M = ewald_mobility(x, system.cell, tol=system.ewald_tolerance,
+                       components="monolayer" if system.monolayer else None)
     return M if system.monolayer else M[np.ix_(idx, idx)]
 
 
@@ -435,7 +436,7 @@ def _solve_at(
         state.wall_torque = on_wall[:, 2].copy()
         state.wall_positions = xw
         stress = wall_shear_stress(walls, state.wall_force)
-        state.viscosity = stress / empty_cell_stress(walls, t)
+        state.viscosity = stress / empty_cell_stress(walls, t, system.ewald_tolerance)
         # volume-average stress theorem: sigma_xy = mu gamma_dot + (1/V) sum S_xy (exerted on
         # the fluid by the mobile particles), V = H Lx Lz the volume between the planes
         s_xy = -float(stresslet[:n_m, 0, 1].sum())
@@ -450,12 +451,12 @@ def wall_shear_stress(walls: Walls, wall_force: np.ndarray) -> float:
 
 
 @lru_cache(maxsize=256)
-def _empty_cell(walls: Walls, offset: float) -> tuple[float, tuple[float, float]]:
+def _empty_cell(walls: Walls, offset: float, tol: float) -> tuple[float, tuple[float, float]]:
     """(σ_xy, wall torques) of the particle-free cell, upper row shifted by ``offset``."""
     x = walls.wall_positions(0.0)
     n = walls.n_per_wall
     x[n:, 0] += offset  # only the relative shift of the two rows matters (periodic in x)
-    system = System(walls=walls)
+    system = System(walls=walls, ewald_tolerance=tol)
     M = far_field_mobility(system, x)
     body = np.repeat([0, 1], n)
     xr = 0.5 * walls.length
@@ -474,19 +475,19 @@ def _offset(walls: Walls, t: float) -> float:
     return round(float(np.mod(2.0 * walls.speed * t, walls.spacing)), 12)
 
 
-def empty_cell_stress(walls: Walls, t: float = 0.0) -> float:
+def empty_cell_stress(walls: Walls, t: float = 0.0, tol: float = 1e-6) -> float:
     """σ_xy of the same cell without particles at time t (its rows' relative offset).
 
     The two rows slide past each other at 2U, so the particle-free stress is periodic
     in t with period spacing/(2U); it normalises η_r so that the empty cell gives 1.
     """
-    return _empty_cell(walls, _offset(walls, t))[0]
+    return _empty_cell(walls, _offset(walls, t), tol)[0]
 
 
-def empty_cell_torque(walls: Walls, t: float = 0.0) -> np.ndarray:
+def empty_cell_torque(walls: Walls, t: float = 0.0, tol: float = 1e-6) -> np.ndarray:
     """Wall torques (2,) of the particle-free cell at time t (the background of
     ``State.wall_torque``: the wall spheres are held against rotation in the shear)."""
-    return np.array(_empty_cell(walls, _offset(walls, t))[1])
+    return np.array(_empty_cell(walls, _offset(walls, t), tol)[1])
 
 
 def solve(system: System, lubrication: bool = True) -> State:

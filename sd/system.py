@@ -201,7 +201,11 @@ class System:
     Σᵀ R Σ converges as the floor → 0 (shown in the ``lubrication_floor``
     benchmark case).  The default cut-off is not 4a because second neighbours of a
     touching chain sit at exactly 4a: round-off would keep some of those pairs and
-    drop others, breaking the fiber's fore–aft symmetry.
+    drop others, breaking the fiber's fore–aft symmetry.  ``ewald_tolerance`` is the
+    relative accuracy of the Ewald sums in a periodic cell (:mod:`sd.ewald`).
+
+    ``walls``: the paper's wall cell (:class:`sd.Walls`); excludes ``box`` and ``flow``
+    (the walls drive the flow) and allows a cell without bodies.
 
     A ``System`` is immutable (frozen; ``fibers`` and ``spheres`` are tuples), so
     what the solver sees is always what was validated; build a new one (e.g. with
@@ -217,6 +221,7 @@ class System:
     min_gap: float = 0.0
     lubrication_cutoff: float = 4.5
     lubrication_floor: float = 1e-6
+    ewald_tolerance: float = 1e-6
 
     def __post_init__(self) -> None:
         setf = object.__setattr__
@@ -276,6 +281,10 @@ class System:
         if not 0.0 < floor < 1.0:
             raise ValueError(f"System.lubrication_floor must be in (0, 1), got {floor!r}")
         setf(self, "lubrication_floor", floor)
+        tol = _finite("System.ewald_tolerance", self.ewald_tolerance)
+        if not 0.0 < tol <= 1e-2:
+            raise ValueError(f"System.ewald_tolerance must be in (0, 1e-2], got {tol!r}")
+        setf(self, "ewald_tolerance", tol)
         if self.box is not None:
             self._check_box()
         if self.walls is not None:

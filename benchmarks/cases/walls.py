@@ -16,6 +16,7 @@
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from scipy.integrate import trapezoid
@@ -310,3 +311,82 @@ def wall_cell_performance(ctx: RunContext) -> CaseResult:
         params={"n_wall_spheres": 2 * w.n_per_wall},
         data={"t_fiber": t_fib, "t_300": t_many},
     )
+
+
+def half_turn_period(walls: sd.Walls, n_spheres: int, yc: float, dt_gamma: float,
+                     tol: float = 1e-6, t_gamma: float = 24.0) -> dict[str, float]:
+    """Period from the first half turn of a chain started upright at centroid height yc.
+
+    The run lasts ``t_gamma``/γ̇ with step ``dt_gamma``/γ̇ (RK4, lubricated); T = 2 × the
+    time between the first two upright crossings (:func:`sd.half_turn_times`), in units of
+    the nominal 1/γ̇ = H/(2U).
+    """
+    g = walls.shear_rate
+    system = sd.System(fibers=[sd.Fiber(n_spheres, (0.5 * walls.length, yc), math.pi / 2)],
+                       walls=walls, ewald_tolerance=tol)
+    traj = sd.simulate(system, t_end=t_gamma / g, dt=dt_gamma / g)
+    tc = sd.half_turn_times(traj)
+    if tc.size < 2:
+        raise RuntimeError(f"no half turn within γ̇t = {t_gamma}: increase t_gamma")
+    y = traj.fiber_center[:, 0, 1]
+    return {"T": float(2.0 * (tc[1] - tc[0]) * g), "y_min": float(y.min()),
+            "y_max": float(y.max())}
+
+
+@register(
+    "wall_convergence",
+    suite="quick",
+    solver="sd wall cell, one a_r = 4 fiber started upright near the wall (RK4, lubricated)",
+    reference="the same run at the finest setting of each parameter (convergence, observed "
+    "orders where they exist)",
+    description="Period against wall-sphere spacing, Lx, Lz, fluid layer, Δt, Ewald tolerance.",
+)
+def wall_convergence(ctx: RunContext) -> CaseResult:
+    """One parameter at a time about the defaults; quick suite: Δt at L/2l = 0.75 only."""
+    n = 4
+    two_l = 2.0 * n
+    full = ctx.suite == "full"
+    base = {"spacing": 2.0, "length": 80.0, "depth": DEFAULT_DEPTH,
+            "fluid_layer": DEFAULT_FLUID_LAYER}
+    studies_def = {"dt": [0.2, 0.1, 0.05]}
+    if full:
+        studies_def.update({"spacing": [4.0, 2.5, 2.0], "length": [40.0, 80.0, 160.0],
+                            "depth": [4.0, 8.0, 16.0], "fluid_layer": [10.0, 40.0, 160.0],
+                            "ewald_tol": [1e-4, 1e-6, 1e-8]})
+    positions = (0.75, 2.5) if full else (0.75,)
+    studies: dict[str, Any] = {}
+    metrics: list[Metric] = []
+    for name, values in studies_def.items():
+        st = {"values": values, "T": {}}
+        for L2l in positions:
+            Ts = []
+            for v in values:
+                cell = dict(base)
+                dt, tol = 0.05, 1e-6
+                if name == "dt":
+                    dt = v
+                elif name == "ewald_tol":
+                    tol = v
+                else:
+                    cell[name] = v
+                w = sd.Walls(**cell)
+                res = half_turn_period(w, n, L2l * two_l, dt, tol)
+                Ts.append(res["T"])
+                ctx.progress(f"{name} = {v}, L/2l = {L2l}: γ̇T = {res['T']:.5f}")
+            st["T"][str(L2l)] = Ts
+            e2 = abs(Ts[1] - Ts[2])
+            order = math.log(abs(Ts[0] - Ts[1]) / e2) / math.log(values[0] / values[1]) \
+                if name == "dt" and e2 > 0 and abs(Ts[0] - Ts[1]) > 0 else None
+            metrics.append(Metric(
+                f"{name}: γ̇T change coarsest→finest, L/2l={L2l}", Ts[0], Ts[2], None,
+                reason=f"information: convergence in {name} (finest = reference); "
+                f"middle→finest {e2 / abs(Ts[2]):.1e} relative"))
+            if order is not None:
+                metrics.append(Metric(
+                    f"dt: observed order, L/2l={L2l}", order, 4.0, None, absolute=True,
+                    reason="information: RK4 is fourth order in the phase; the period of a "
+                    "periodic orbit can converge faster (cf. Euler's order 2 on the period, "
+                    "timestep_convergence)"))
+        studies[name] = st
+    return CaseResult(metrics=metrics, params={"a_r": n, "base": base, "positions": positions},
+                      data={"studies": studies})

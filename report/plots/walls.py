@@ -1,0 +1,156 @@
+"""Figures and prose for the wall-cell cases (wall_cell_z, wall_cell_empty, free_sphere_wall,
+wall_fiber_far, wall_convergence)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from report.figures import figure_for, section_text_for
+
+
+def _save(fig: plt.Figure, outdir: Path, name: str) -> str:
+    fig.tight_layout()
+    fig.savefig(outdir / name, dpi=110)
+    plt.close(fig)
+    return name
+
+
+@figure_for("wall_cell_z")
+def z_model(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
+    """Wall slip and fiber isolation against Lz."""
+    d = case["data"]
+    scan = d["profile_scan"]
+    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.4))
+    for layer in sorted({r["fluid_layer"] for r in scan}):
+        rows = [r for r in scan if r["fluid_layer"] == layer]
+        axes[0].plot([r["depth"] for r in rows], [r["gamma_ratio"] for r in rows], "o-",
+                     label=f"fluid layer {layer:g}")
+    axes[0].axhline(1.0, color="k", lw=0.5)
+    axes[0].set_xscale("log")
+    axes[0].set_xlabel("z period $L_z/a$")
+    axes[0].set_ylabel(r"$\dot\gamma_{eff}/(2U/H)$ (probe fit)")
+    axes[0].legend(fontsize=8)
+    axes[0].set_title("empty cell, H = 40: wall slip")
+    fib = d["fiber_scan"]
+    for (n, H) in sorted({(f["n"], f["gap"]) for f in fib}):
+        rows = [f for f in fib if f["n"] == n and f["gap"] == H]
+        axes[1].plot([f["depth"] for f in rows], [f["ratio"] for f in rows], "s-",
+                     label=f"$a_r$={n}, H={H:g}")
+    axes[1].axhspan(0.99, 1.01, color="0.9")
+    axes[1].axhline(1.0, color="k", lw=0.5)
+    axes[1].set_xscale("log")
+    axes[1].set_xlabel("z period $L_z/a$")
+    axes[1].set_ylabel(r"$T\dot\gamma_{loc}/T_{unbounded}$")
+    axes[1].legend(fontsize=8)
+    axes[1].set_title("mid-gap fiber: z-images")
+    return [(_save(fig, outdir, "wall_cell_z.png"),
+             "Left: effective shear rate of the particle-free cell (probe spheres, straight-line "
+             "fit over 8 ≤ y ≤ 32) against Lz and the fluid-layer thickness. Right: period of a "
+             "mid-gap fiber times the measured local shear rate, over the unbounded SD period "
+             "(grey: ±1 %).")]
+
+
+@section_text_for("wall_cell_z")
+def z_model_text(case: dict[str, Any]) -> str:
+    """The z-model decision in words, with the numbers of this run."""
+    p = case["params"]
+    scan = case["data"]["profile_scan"]
+    fib = case["data"]["fiber_scan"]
+    dflt = next(r for r in scan if r["depth"] == p["default_depth"]
+                and r["fluid_layer"] == p["default_fluid_layer"])
+    iso = [f for f in fib if f["n"] == 4 and f["gap"] == 160.0]
+    iso_txt = ", ".join(f"Lz = {f['depth']:g}: {f['ratio']:.4f}" for f in iso)
+    return (
+        "**The z direction (decided by measurement).** In the triply periodic Ewald cell the "
+        "monolayer and the two rows of wall spheres are replicated in z with period Lz. Small "
+        "Lz makes each wall a nearly closed sheet (the empty cell shears at close to 2U/H) but "
+        "stacks copies of the fiber at Lz; large Lz isolates the fiber but each wall becomes a "
+        "single, leaky line of spheres: the flow slips through it (left panel). No Lz gives "
+        "both a plane-like wall and an isolated fiber. Period ratios of an a_r = 4 fiber far "
+        f"from the walls (H = 160): {iso_txt}. The default is Lz = {p['default_depth']:g} with a "
+        f"fluid layer of {p['default_fluid_layer']:g}: the empty-cell profile is linear to "
+        f"{dflt['residual']:.1e} U, its shear rate is {dflt['gamma_ratio']:.3f} × 2U/H "
+        f"(apparent wall at y = {dflt['y0']:.2f}, i.e. the walls slip), and the fiber is "
+        "isolated to within 1 % once the period is measured against the local shear rate. "
+        "Fibers longer than Lz (a_r = 8) see their z-images: use depth ≥ 2 × their length. "
+        "Periods are therefore reported as T·γ̇_loc (measured with probe spheres), not against "
+        "the nominal 2U/H."
+    )
+
+
+@figure_for("wall_cell_empty")
+def empty_profile(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
+    """Probe velocity against y in the empty cell, beside the Couette profile."""
+    d = case["data"]
+    y = np.asarray(d["y"])
+    fig, ax = plt.subplots(figsize=(4.6, 3.4))
+    ax.plot(d["u_couette"], y, "k--", label="Couette $U(2y/H-1)$")
+    ax.plot(d["u_probe"], y, "ro", ms=4, label="probe sphere (SD cell)")
+    ax.set_xlabel("$u_x/U$")
+    ax.set_ylabel("y/a")
+    ax.legend(fontsize=8)
+    return [(_save(fig, outdir, "wall_cell_empty.png"),
+             "Velocity of a force- and torque-free probe sphere across the particle-free cell "
+             "(default Lz, fluid layer) against the Couette flow of two plane walls.")]
+
+
+@figure_for("free_sphere_wall")
+def free_sphere(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
+    """U/(γh) and Ω/γ of a free sphere near the wall against GCB."""
+    d = case["data"]
+    h = np.asarray(d["h"])
+    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.4))
+    for ax, key, ref, lab in ((axes[0], "U", "gcb_U", r"$U/(\dot\gamma h)$"),
+                              (axes[1], "Omega", "gcb_Omega", r"$\Omega_z/\dot\gamma$")):
+        ax.semilogx(h - 1.0, d[ref], "k-", lw=2, label="Goldman, Cox & Brenner 1967")
+        for name, res in d["sd"].items():
+            ax.semilogx(h - 1.0, res[key], "o--", ms=4, label=f"SD cell ({name})")
+        ax.axvspan(2.0, 4.0, color="0.92")
+        ax.set_xlabel(r"gap $\delta/a = h/a - 1$")
+        ax.set_ylabel(lab)
+    axes[0].legend(fontsize=7)
+    return [(_save(fig, outdir, "free_sphere_wall.png"),
+             "Free sphere near the lower wall in the Couette flow (velocity relative to the "
+             "wall over the nominal shear 2U/H times h). Inside δ = 2 the exact sphere–plane "
+             "correction makes a lone sphere see a plane wall; it is tapered off in the grey "
+             "band; beyond it the bumpy wall's far field decides (wall slip).")]
+
+
+@figure_for("wall_fiber_far")
+def fiber_far(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
+    """Period ratio against H for mid-gap fibers."""
+    rows = case["data"]["rows"]
+    fig, ax = plt.subplots(figsize=(4.6, 3.4))
+    for n in sorted({r["n"] for r in rows}):
+        rr = [r for r in rows if r["n"] == n]
+        ax.plot([r["gap"] for r in rr], [r["ratio"] for r in rr], "o-", label=f"$a_r$ = {n}")
+    ax.axhspan(0.99, 1.01, color="0.9")
+    ax.axhline(1.0, color="k", lw=0.5)
+    ax.set_xlabel("gap H/a")
+    ax.set_ylabel(r"$T\dot\gamma_{loc}/T_{unbounded}$")
+    ax.legend(fontsize=8)
+    return [(_save(fig, outdir, "wall_fiber_far.png"),
+             "Fiber at mid-gap: period times the local shear rate over the unbounded SD period, "
+             "H = 40, 80, 160 (grey: ±1 %).")]
+
+
+@figure_for("wall_convergence")
+def convergence(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
+    """Period against each cell parameter."""
+    studies = case["data"]["studies"]
+    n = len(studies)
+    fig, axes = plt.subplots(1, n, figsize=(2.6 * n, 3.0), squeeze=False)
+    for ax, (name, st) in zip(axes[0], studies.items(), strict=True):
+        for L2l, vals in st["T"].items():
+            ax.plot(st["values"], vals, "o-", label=f"L/2l = {L2l}")
+        ax.set_xlabel(name)
+        if name in ("dt", "ewald_tol"):
+            ax.set_xscale("log")
+    axes[0][0].set_ylabel(r"$T\dot\gamma$")
+    axes[0][0].legend(fontsize=7)
+    return [(_save(fig, outdir, "wall_convergence.png"),
+             "Rotation period of an a_r = 4 fiber near the wall against each cell parameter.")]
