@@ -412,16 +412,21 @@ def _scatter_dense(L: np.ndarray, pairs: np.ndarray, blocks: np.ndarray, n: int)
 
 
 def _find_pairs(
-    x: np.ndarray, cutoff: float, box: np.ndarray | None
+    x: np.ndarray, cutoff: float, box: np.ndarray | None, nearest_image_only: bool = False
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Pairs (i < j) closer than cutoff and their separations x_j - x_i (minimum image)."""
+    """Pairs (i < j) closer than cutoff and their separations x_j - x_i (minimum image).
+
+    ``nearest_image_only``: allow a cut-off of half a box length or more, taking each
+    pair once at its nearest image (further images and a sphere's own images are left to
+    the far field) instead of refusing the cell.
+    """
     if box is None:
         tree = cKDTree(x)
         pairs = tree.query_pairs(cutoff, output_type="ndarray")
         rvec = x[pairs[:, 1]] - x[pairs[:, 0]] if len(pairs) else np.zeros((0, 3))
         return pairs.astype(np.int64), rvec
     L = np.asarray(box, dtype=float)
-    if np.any(cutoff >= 0.5 * L):
+    if np.any(cutoff >= 0.5 * L) and not nearest_image_only:
         raise ValueError(f"lubrication cutoff {cutoff} must be < half the box lengths {L}")
     xw = np.mod(x, L)
     tree = cKDTree(xw, boxsize=L)
@@ -439,10 +444,12 @@ def lubrication_pairs(
     min_gap: float = 1e-6,
     box: np.ndarray | None = None,
     exclude_same_body: np.ndarray | None = None,
+    nearest_image_only: bool = False,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Pair list (npairs, 2) and their 22 x 22 corrections R2B - R2B_inf (npairs, 22, 22).
 
     ``exclude_same_body``: optional (N,) body labels; pairs within one body are skipped.
+    ``nearest_image_only``: see :func:`_find_pairs` (small periodic cells).
     """
     x = np.ascontiguousarray(positions, dtype=float)
     if x.ndim != 2 or x.shape[1] != 3:
@@ -451,7 +458,8 @@ def lubrication_pairs(
         raise ValueError(f"cutoff must be > 2 (centre distance), got {cutoff!r}")
     if not min_gap > 0.0:
         raise ValueError(f"min_gap must be > 0, got {min_gap!r}")
-    pairs, rvec = _find_pairs(x, float(cutoff), None if box is None else np.asarray(box))
+    pairs, rvec = _find_pairs(x, float(cutoff), None if box is None else np.asarray(box),
+                              nearest_image_only)
     if exclude_same_body is not None and len(pairs):
         lab = np.asarray(exclude_same_body)
         keep = lab[pairs[:, 0]] != lab[pairs[:, 1]]

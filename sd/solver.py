@@ -103,8 +103,9 @@ def lubrication_terms(
     sphere–plane terms come from :func:`wall_terms`).  Returns (loc, blocks): loc
     (npairs, 22) the active rows of each pair's [F1,F2,T1,T2,S1,S2] entries (−1: not in
     the set), blocks (npairs, 22, 22).  With walls the pair search is periodic in x and y
-    only: z-images (at ≥ Lz) are left to the far field, a documented rule for cells with
-    Lz < 2 cut-offs.
+    only and takes each pair once, at its nearest image: z-images (at ≥ Lz), further
+    x-images and a sphere's own images are left to the far field — the documented rule
+    for cells with Lz or Lx below two cut-offs.
     """
     from sd.lubrication import lubrication_pairs
 
@@ -119,6 +120,7 @@ def lubrication_terms(
         cutoff=system.lubrication_cutoff,
         min_gap=system.lubrication_floor,
         box=cell,
+        nearest_image_only=system.walls is not None,
     )
     return pair_locations(pairs, n, where), blocks
 

@@ -342,11 +342,6 @@ class System:
                     f"body {i} has its centroid at y = {b.center[1]:g}, outside the gap "
                     f"0 < y < {w.gap:g} (Walls.gap)"
                 )
-        if self.lubrication_cutoff >= 0.5 * min(w.length, w.cell[1]):
-            raise ValueError(
-                f"System.lubrication_cutoff = {self.lubrication_cutoff:g} must be < half the "
-                f"cell length and height ({0.5 * min(w.length, w.cell[1]):g})"
-            )
 
     @property
     def cell(self) -> np.ndarray | None:

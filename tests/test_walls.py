@@ -226,3 +226,19 @@ def test_trajectory_records_walls_and_stays_continuous(tmp_path) -> None:
     tr.save_csv(str(tmp_path / "run.csv"))
     rows = (tmp_path / "run_walls.csv").read_text().strip().splitlines()
     assert rows[0].startswith("t,Fx_lower") and len(rows) == tr.t.size + 1
+
+
+def test_small_cells_are_accepted() -> None:
+    """Lx and Lz below two lubrication cut-offs (9a): the cell is solved, each pair taken
+    once at its nearest image (documented rule), not refused.  Fails if System refuses the
+    cell or the pair search raises.  Physical check: a pair of free spheres across the
+    periodic boundary (x = 0.9 and x = 7.1 in Lx = 8: 1.8 apart through the boundary would
+    overlap, so 2.6 apart) feels lubrication, i.e. its relative motion differs from the
+    far-field-only solve (by much more than round-off)."""
+    w = sd.Walls(length=8.0, depth=4.0)
+    s = sd.System(spheres=[sd.Sphere((1.3, 20.0)), sd.Sphere((6.7, 20.5))], walls=w)
+    lub, far = sd.solve(s), sd.solve(s, lubrication=False)
+    assert np.all(np.isfinite(lub.sphere_velocity))
+    rel_lub = lub.sphere_velocity[1] - lub.sphere_velocity[0]
+    rel_far = far.sphere_velocity[1] - far.sphere_velocity[0]
+    assert np.abs(rel_lub - rel_far).max() > 1e-6
