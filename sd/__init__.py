@@ -23,6 +23,7 @@ import os as _os
 # explicit setting wins.
 _os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
+from sd.forces import Repulsion
 from sd.integrate import METHODS, SimulationError, Trajectory, simulate
 from sd.observables import half_turn_times, rotation_period
 from sd.solver import State, solve
@@ -36,6 +37,7 @@ __all__ = [
     "Fiber",
     "METHODS",
     "OverlapError",
+    "Repulsion",
     "SimpleShear",
     "SimulationError",
     "Sphere",

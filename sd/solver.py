@@ -302,7 +302,8 @@ def solve_configuration(
     # one BLAS threading decision for the whole solve (see sd.linalg)
     with blas_threads((6 if mono else 11) * (n + (0 if system.walls is None else
                                                    2 * system.walls.n_per_wall))):
-        return _solve_at(system, x, centers, body, lubrication, route, float(t))
+        loads = system.loads(centers, angles)
+        return _solve_at(system, x, centers, body, lubrication, route, float(t), loads)
 
 
 def _solve_at(
@@ -312,7 +313,8 @@ def _solve_at(
     body: np.ndarray,
     lubrication: bool,
     route: str,
-    t: float = 0.0,
+    t: float,
+    loads: np.ndarray,
 ) -> State:
     """Body balance Pᵀ R (P q + w) = F_ext with v = P q + w the generalised velocity.
 
@@ -363,7 +365,6 @@ def _solve_at(
         P[:nk] = S.toarray()
     else:
         P = sps.vstack([S, sps.csr_matrix((na - nk, k))]).tocsr()
-    loads = system.external_loads()
     if mono:
         F_ext = loads.ravel()
     else:

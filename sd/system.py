@@ -18,6 +18,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from sd.forces import Repulsion, body_loads, repulsion_forces
 from sd.walls import Walls
 
 __all__ = ["Fiber", "Sphere", "SimpleShear", "Box", "System", "OverlapError"]
@@ -204,6 +205,9 @@ class System:
     drop others, breaking the fiber's fore–aft symmetry.  ``ewald_tolerance`` is the
     relative accuracy of the Ewald sums in a periodic cell (:mod:`sd.ewald`).
 
+    ``repulsion``: the paper's inter-particle force (eq 7, :class:`sd.Repulsion`),
+    added to the body loads at every configuration.
+
     ``walls``: the paper's wall cell (:class:`sd.Walls`); excludes ``box`` and ``flow``
     (the walls drive the flow) and allows a cell without bodies.
 
@@ -222,6 +226,7 @@ class System:
     lubrication_cutoff: float = 4.5
     lubrication_floor: float = 1e-6
     ewald_tolerance: float = 1e-6
+    repulsion: Repulsion | None = None
 
     def __post_init__(self) -> None:
         setf = object.__setattr__
@@ -281,6 +286,9 @@ class System:
         if not 0.0 < floor < 1.0:
             raise ValueError(f"System.lubrication_floor must be in (0, 1), got {floor!r}")
         setf(self, "lubrication_floor", floor)
+        if self.repulsion is not None and not isinstance(self.repulsion, Repulsion):
+            raise ValueError(f"System.repulsion must be an sd.Repulsion or None, got "
+                             f"{self.repulsion!r}")
         tol = _finite("System.ewald_tolerance", self.ewald_tolerance)
         if not 0.0 < tol <= 1e-2:
             raise ValueError(f"System.ewald_tolerance must be in (0, 1e-2], got {tol!r}")
@@ -388,6 +396,26 @@ class System:
             (*s.force, s.torque) for s in self.spheres
         ]
         return np.asarray(rows, dtype=float).reshape(-1, 3)
+
+    def loads(self, centers: np.ndarray, angles: np.ndarray) -> np.ndarray:
+        """External (Fx, Fy, Tz) on each body at this configuration (n_bodies, 3): the
+        given forces/torques plus the inter-particle repulsion (:mod:`sd.forces`)."""
+        out = self.external_loads()
+        if self.repulsion is None or self.n_bodies == 0:
+            return out
+        x = self.sphere_positions(centers, angles)
+        body = self.body_of_sphere()
+        if self.walls is not None:
+            unit = 6.0 * math.pi * self.walls.speed
+            planes = (0.0, self.walls.gap)
+        else:
+            # γ̇a in unbounded shear; with no flow (periodic box) the unit is 6πμa²/time unit
+            unit = 6.0 * math.pi * (self.flow.rate if self.flow.rate > 0 else 1.0)
+            planes = None
+        cell = None if self.cell is None else self.cell[:2]
+        f = repulsion_forces(x, body, self.repulsion, unit, cell, planes)
+        return out + body_loads(f, x, body, np.asarray(centers, dtype=float)[:, :2],
+                                self.n_bodies)
 
     def sphere_positions(
         self, centers: np.ndarray | None = None, angles: np.ndarray | None = None

@@ -390,3 +390,34 @@ def wall_convergence(ctx: RunContext) -> CaseResult:
         studies[name] = st
     return CaseResult(metrics=metrics, params={"a_r": n, "base": base, "positions": positions},
                       data={"studies": studies})
+
+
+@register(
+    "sphere_plane_functions",
+    suite="quick",
+    solver="sd.sphere_plane.resistance (the solver's tabulated exact functions)",
+    reference="reference.bispherical.sphere_plane (independent exact solutions) and the "
+    "Goldman-Cox-Brenner / Brenner table",
+    description="Sphere-plane resistance functions Ft, Tt, Fr, Tr, Fs, Ts, Fn for gaps "
+    "0.003-10.",
+)
+def sphere_plane_functions(ctx: RunContext) -> CaseResult:
+    """Max relative deviation of each function from the bispherical reference."""
+    from reference import bispherical
+    from sd import sphere_plane
+
+    names = ("Ft", "Tt", "Fr", "Tr", "Fs", "Ts", "Fn")
+    ref_key = {"Fn": "lambda"}
+    delta = np.geomspace(0.003, 10.0, 25)
+    mine = sphere_plane.resistance(delta)
+    ref = np.array([[bispherical.sphere_plane(1.0 + d)[ref_key.get(k, k)] for k in names]
+                    for d in delta])
+    err = np.abs(mine[:, :7] - ref) / np.abs(ref)
+    metrics = [Metric(f"max rel. error {k} (δ = 0.003-10)", float(err[:, j].max()), 0.0, 1e-3,
+                      absolute=True,
+                      reason="issue requirement 1e-3 (the solver's table against an "
+                      "independent exact solution written from the papers)")
+               for j, k in enumerate(names)]
+    return CaseResult(metrics=metrics, params={"delta": delta.tolist()},
+                      data={"delta": delta.tolist(), "names": list(names),
+                            "sd": mine[:, :7].tolist(), "ref": ref.tolist()})

@@ -1,0 +1,112 @@
+r"""Inter-particle forces: the short-range repulsion of the paper (eq 7).
+
+Between spheres α, β of different bodies at surface gap ε = r − 2 (a = 1),
+
+    F_αβ = F0 τ e^{−τε} / (1 − e^{−τε}) e_αβ,
+
+the force exerted by β on α along the unit vector e_αβ from β to α (Dratler & Schowalter
+1996; Nott & Brady 1994; paper eq 7), so it is repulsive and grows like F0/ε at contact.
+Optionally the same law acts between a sphere and a wall plane (ε = gap to the plane).
+``F0`` is given in units of 6πμa·U_ref (the paper scales forces by 6πηaU): U_ref is the
+wall speed U in the wall cell and γ̇a otherwise.  The force is negligible (< 1e-12 F0 τ)
+beyond ε_c = 28/τ, where pairs are cut off.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+__all__ = ["Repulsion", "repulsion_forces", "body_loads"]
+
+
+@dataclass(frozen=True)
+class Repulsion:
+    """Paper eq 7 between spheres of different bodies: ``F0`` (> 0, units 6πμa·U_ref),
+    range 1/``tau`` (> 0); ``walls=True`` also between spheres and the wall planes."""
+
+    F0: float = 0.01
+    tau: float = 100.0
+    walls: bool = False
+
+    def __post_init__(self) -> None:
+        for name in ("F0", "tau"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating)) or not (
+                    math.isfinite(v) and v > 0):
+                raise ValueError(f"Repulsion.{name} must be a finite number > 0, got {v!r}")
+            object.__setattr__(self, name, float(v))
+        if not isinstance(self.walls, (bool, np.bool_)):
+            raise ValueError(f"Repulsion.walls must be True or False, got {self.walls!r}")
+
+    @property
+    def gap_cutoff(self) -> float:
+        """Surface gap beyond which the force is dropped (e^{−τε} < 1e-12)."""
+        return 28.0 / self.tau
+
+    def magnitude(self, gap: np.ndarray, force_unit: float) -> np.ndarray:
+        """|F| at surface gaps ``gap`` (> 0) in solver units (force_unit = 6π U_ref)."""
+        e = np.exp(-self.tau * np.asarray(gap, dtype=float))
+        return force_unit * self.F0 * self.tau * e / (1.0 - e)
+
+
+def repulsion_forces(
+    x: np.ndarray,
+    body: np.ndarray,
+    rep: Repulsion,
+    force_unit: float,
+    cell_xy: np.ndarray | None = None,
+    planes: tuple[float, float] | None = None,
+) -> np.ndarray:
+    """Forces (N, 2) on the spheres at ``x`` (N, 2 or 3) from eq 7.
+
+    Pairs of spheres of different bodies (``body`` labels) closer than the cut-off, with
+    the minimum image in a periodic cell (``cell_xy``); with ``planes`` = (y_lower,
+    y_upper) and ``rep.walls`` also the sphere–plane repulsion.  Overlapping pairs
+    (ε ≤ 0) raise ``ValueError``: the law is singular there.
+    """
+    x2 = np.asarray(x, dtype=float)[:, :2]
+    n = x2.shape[0]
+    f = np.zeros((n, 2))
+    reach = 2.0 + rep.gap_cutoff
+    if n > 1:
+        if cell_xy is not None:
+            L = np.asarray(cell_xy, dtype=float)
+            tree = cKDTree(np.mod(x2, L), boxsize=L)
+        else:
+            tree = cKDTree(x2)
+        pairs = tree.query_pairs(reach, output_type="ndarray")
+        if len(pairs):
+            pairs = pairs[body[pairs[:, 0]] != body[pairs[:, 1]]]
+        if len(pairs):
+            d = x2[pairs[:, 0]] - x2[pairs[:, 1]]  # from j to i
+            if cell_xy is not None:
+                d -= L * np.round(d / L)
+            r = np.sqrt((d**2).sum(1))
+            gap = r - 2.0
+            if np.any(gap <= 0.0):
+                raise ValueError("repulsion: overlapping spheres (gap <= 0), eq 7 is singular")
+            fij = (rep.magnitude(gap, force_unit) / r)[:, None] * d
+            np.add.at(f, pairs[:, 0], fij)
+            np.add.at(f, pairs[:, 1], -fij)
+    if planes is not None and rep.walls:
+        lo, hi = planes
+        for plane, sign in ((lo, 1.0), (hi, -1.0)):
+            gap = sign * (x2[:, 1] - plane) - 1.0
+            m = gap < rep.gap_cutoff
+            if np.any(gap[m] <= 0.0):
+                raise ValueError("repulsion: a sphere overlaps a wall plane (gap <= 0)")
+            f[m, 1] += sign * rep.magnitude(gap[m], force_unit)
+    return f
+
+
+def body_loads(f: np.ndarray, x: np.ndarray, body: np.ndarray, centers: np.ndarray,
+               n_bodies: int) -> np.ndarray:
+    """Sum sphere forces (N, 2) into body loads (Fx, Fy, Tz about each centroid) (nb, 3)."""
+    d = np.asarray(x, dtype=float)[:, :2] - centers[body]
+    out = np.zeros((n_bodies, 3))
+    np.add.at(out, body, np.column_stack([f, d[:, 0] * f[:, 1] - d[:, 1] * f[:, 0]]))
+    return out
