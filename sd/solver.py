@@ -268,7 +268,7 @@ def grand_resistance(system: System, x: np.ndarray, lubrication: bool) -> np.nda
     """Grand resistance R = M∞⁻¹ (+ Σ(R2B − R2B∞)) in the active component set."""
     R = spd_inverse(far_field_mobility(system, x))
     if lubrication:
-        loc, blocks, _ = lubrication_terms(system, x, system.n_spheres)
+        loc, blocks = lubrication_terms(system, x, system.n_spheres)
         if len(loc):
             add_pair_blocks(R, loc, blocks)
     return R
