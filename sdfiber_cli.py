@@ -1,4 +1,5 @@
-"""Command-line interface: ``sdfiber bench [list|run]`` and ``sdfiber report``.
+"""Command-line interface: ``sdfiber bench [list|run]``, ``sdfiber report``,
+``sdfiber simulate CONFIG.toml`` and ``sdfiber sweep SWEEP.toml``.
 
 ``sdfiber bench`` with no sub-command runs the quick suite and builds the
 report (the main job).
@@ -6,6 +7,11 @@ report (the main job).
 Exit status of ``sdfiber bench`` and ``sdfiber bench run``: 0 when every case ran
 and every checked metric passed; 1 when a case raised or any metric failed (the
 failures are listed last); 2 for usage errors (unknown case or suite, bad option).
+
+``sdfiber simulate`` / ``sdfiber sweep``: 0 the run(s) finished (or were already
+finished); 1 a run failed, was interrupted or stopped before t_end (resume it);
+2 usage error or bad config (unknown key, wrong type, impossible value, overlapping
+bodies, unreachable areal fraction).
 """
 
 from __future__ import annotations
@@ -74,6 +80,46 @@ def _bench_default(args: argparse.Namespace) -> int:
     return _verdict(doc)
 
 
+def _simulate(args: argparse.Namespace) -> int:
+    from sd.config import load_config
+    from sd.runs import run_simulation
+
+    cfg = load_config(args.config)
+    if args.max_steps is not None and args.max_steps < 1:
+        raise ValueError(f"--max-steps must be >= 1, got {args.max_steps}")
+    res = run_simulation(cfg, folder=args.out, resume=args.resume, force=args.force,
+                         progress=not args.no_progress, max_steps=args.max_steps)
+    print(f"{res.folder}: {res.status}: {res.message}")
+    return 0 if res.ok else 1
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from sd.runs import load_sweep, run_sweep, summarise
+
+    sweep = load_sweep(args.sweep)
+    if args.workers is not None and args.workers < 1:
+        raise ValueError(f"--workers must be >= 1, got {args.workers}")
+    if args.dry_run:
+        for r in sweep.runs:
+            print(f"{r.name}: {r.folder}  {r.overrides}")
+        return 0
+    results = run_sweep(sweep, scheduler=args.scheduler, n_workers=args.workers)
+    code, line = summarise(results)
+    for r in results:
+        if r["status"] not in ("complete", "skipped", "already-complete"):
+            print(f"  {r['name']}: {r['status']}: {r['message']}")
+    print(f"sweep {sweep.folder}: {line}")
+    return code
+
+
+RUN_EXIT_CODES = """exit status:
+  0  the run(s) finished (or had finished before)
+  1  a run failed, was interrupted or stopped before t_end (continue with --resume)
+  2  usage error or bad config (unknown key, wrong type, impossible value, overlap,
+     unreachable areal fraction)
+"""
+
+
 EXIT_CODES = """exit status:
   0  every case ran and every checked metric passed
   1  a metric failed its tolerance or a case raised (listed at the end of the output)
@@ -113,6 +159,39 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--results", default="results/results.json")
     rp.add_argument("--out", default="results/report")
     rp.set_defaults(func=_report)
+    sm = sub.add_parser(
+        "simulate",
+        help="run one simulation described by a TOML config",
+        description="Run one simulation described by a TOML config (schema: sd/config.py).",
+        epilog=RUN_EXIT_CODES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    sm.add_argument("config", help="the run's TOML config")
+    sm.add_argument("--resume", action="store_true",
+                    help="continue from the folder's last checkpoint (bit-identical)")
+    sm.add_argument("--force", action="store_true",
+                    help="start over, deleting the outputs of an earlier run in the folder")
+    sm.add_argument("--out", default=None, help="output folder (default: output.folder)")
+    sm.add_argument("--max-steps", type=int, default=None, metavar="N",
+                    help="stop after N steps (checkpoint written; continue with --resume)")
+    sm.add_argument("--no-progress", action="store_true", help="no progress bar")
+    sm.set_defaults(func=_simulate)
+    sw = sub.add_parser(
+        "sweep",
+        help="run a sweep of independent simulations on Dask",
+        description="Run a sweep (base config x overrides; format: sd/runs.py) on Dask. "
+                    "Finished runs are skipped, unfinished ones resume from checkpoints.",
+        epilog=RUN_EXIT_CODES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    sw.add_argument("sweep", help="the sweep's TOML file")
+    sw.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                    help="an existing Dask scheduler (default: a LocalCluster on this "
+                         "machine's cores; 'sync' runs in this process)")
+    sw.add_argument("--workers", type=int, default=None, metavar="N",
+                    help="LocalCluster worker processes (default: the number of cores)")
+    sw.add_argument("--dry-run", action="store_true", help="list the runs and exit")
+    sw.set_defaults(func=_sweep)
     return p
 
 

@@ -27,6 +27,7 @@ from sd.forces import Repulsion
 from sd.integrate import METHODS, SimulationError, Trajectory, simulate
 from sd.observables import half_turn_times, rotation_period
 from sd.solver import State, solve
+from sd.suspension import random_suspension
 from sd.system import Box, Fiber, OverlapError, SimpleShear, Sphere, System
 from sd.walls import Walls
 
@@ -46,6 +47,7 @@ __all__ = [
     "Trajectory",
     "Walls",
     "half_turn_times",
+    "random_suspension",
     "rotation_period",
     "simulate",
     "solve",

@@ -7,10 +7,17 @@ is integrated directly (dθ_b/dt = Ω_b,z), which keeps θ(t) continuous.
 
 Schemes: classical RK4 (default, order 4), AB2 (order 2, started with one RK4
 step) and forward Euler (order 1).
+
+Restart: every trajectory :func:`simulate` returns or checkpoints carries a
+:class:`RunState` (``Trajectory.state``: step count, time, centres, angles and, for
+AB2, the previous right-hand side), written to and read from ``.npz`` with the
+trajectory.  ``simulate(..., resume=trajectory)`` continues that run with the same
+step sequence, so the continued run is bit-identical to an uninterrupted one.
 """
 
 from __future__ import annotations
 
+import json
 import math
 import sys
 import time
@@ -22,14 +29,80 @@ import numpy as np
 from sd.solver import solve_configuration
 from sd.system import OverlapError, System, as_bool
 
-__all__ = ["Trajectory", "SimulationError", "simulate", "step_sizes", "METHODS"]
+__all__ = ["Trajectory", "RunState", "SimulationError", "simulate", "step_sizes", "METHODS"]
 
 METHODS = ("rk4", "ab2", "euler")
 
 
 @dataclass
+class RunState:
+    """The exact state of a run after ``step`` completed steps (what a restart needs).
+
+    ``t_start``, ``t_end``, ``dt`` define the run's step sequence
+    (:func:`step_sizes` of ``t_end - t_start``); ``t`` is the time reached (the
+    float the run itself accumulated, so a resumed run continues with the same
+    bits); ``centers`` (n_bodies, 2) and ``angles`` (n_bodies,) the configuration
+    there.  For AB2, ``prev_velocity`` / ``prev_omega`` are the right-hand side of the
+    last step's first stage and ``h_prev`` its length (None before the first step).
+    ``method``, ``lubrication`` and ``save_every`` are those of the run: a resume
+    must use the same ones.
+    """
+
+    step: int
+    t: float
+    centers: np.ndarray
+    angles: np.ndarray
+    t_start: float
+    t_end: float
+    dt: float
+    method: str
+    lubrication: bool
+    save_every: int
+    prev_velocity: np.ndarray | None = None
+    prev_omega: np.ndarray | None = None
+    h_prev: float | None = None
+
+    _SCALARS = ("step", "t", "t_start", "t_end", "dt", "method", "lubrication", "save_every",
+                "h_prev")
+    _ARRAYS = ("centers", "angles", "prev_velocity", "prev_omega")
+
+    def to_arrays(self) -> dict[str, np.ndarray]:
+        """The state as ``state_*`` arrays for an ``.npz`` file (None fields omitted)."""
+        out = {}
+        for k in self._SCALARS + self._ARRAYS:
+            v = getattr(self, k)
+            if v is not None:
+                out[f"state_{k}"] = np.asarray(v)
+        return out
+
+    @classmethod
+    def from_arrays(cls, d: object) -> RunState | None:
+        """Inverse of :meth:`to_arrays` (``d``: an open ``.npz`` or a dict); None if absent."""
+        if "state_step" not in d:
+            return None
+        kw: dict = {}
+        for k in cls._SCALARS + cls._ARRAYS:
+            key = f"state_{k}"
+            if key not in d:
+                kw[k] = None
+                continue
+            v = np.asarray(d[key])
+            kw[k] = v.copy() if k in cls._ARRAYS else v.item()
+        kw["step"] = int(kw["step"])
+        kw["save_every"] = int(kw["save_every"])
+        kw["lubrication"] = bool(kw["lubrication"])
+        kw["method"] = str(kw["method"])
+        return cls(**kw)
+
+
+@dataclass
 class Trajectory:
-    """Saved states of a run: times, body centres, angles and angular velocities."""
+    """Saved states of a run: times, body centres, angles and angular velocities.
+
+    ``meta`` holds the run's parameters (written to ``.npz`` as JSON, key
+    ``meta_json``); ``state`` the :class:`RunState` at the end of the run (or of the
+    checkpoint), from which :func:`simulate` can continue it.
+    """
 
     t: np.ndarray  # (nt,)
     body_center: np.ndarray  # (nt, n_bodies, 2)
@@ -45,6 +118,8 @@ class Trajectory:
     viscosity: np.ndarray | None = None
     #: walls only: relative viscosity from the particle stresslets (nt,)
     viscosity_stresslet: np.ndarray | None = None
+    #: where the run stands (restart), see :class:`RunState`
+    state: RunState | None = None
 
     WALL_FIELDS = ("wall_force", "wall_torque", "viscosity", "viscosity_stresslet")
 
@@ -69,11 +144,18 @@ class Trajectory:
         return self.body_center[:, self.n_fibers :]
 
     def save_npz(self, path: str) -> None:
-        """Write the trajectory to a NumPy ``.npz`` file (atomically: temp file + rename)."""
+        """Write the trajectory to a NumPy ``.npz`` file (atomically: temp file + rename).
+
+        Besides the arrays, ``meta`` goes in as JSON (``meta_json``; values JSON cannot
+        hold are written as their ``str``) and the :class:`RunState` as ``state_*``.
+        """
         import os
 
         tmp = f"{path}.tmp.npz"
         extra = {k: getattr(self, k) for k in self.WALL_FIELDS if getattr(self, k) is not None}
+        if self.state is not None:
+            extra.update(self.state.to_arrays())
+        extra["meta_json"] = np.asarray(json.dumps(self.meta, default=str, sort_keys=True))
         np.savez(
             tmp,
             t=self.t,
@@ -90,8 +172,10 @@ class Trajectory:
         """Read a trajectory written by :meth:`save_npz`."""
         with np.load(path) as d:
             extra = {k: d[k] for k in cls.WALL_FIELDS if k in d}
+            meta = json.loads(str(d["meta_json"])) if "meta_json" in d else {}
             return cls(t=d["t"], body_center=d["body_center"], body_angle=d["body_angle"],
-                       body_omega=d["body_omega"], n_fibers=int(d["n_fibers"]), **extra)
+                       body_omega=d["body_omega"], n_fibers=int(d["n_fibers"]), meta=meta,
+                       state=RunState.from_arrays(d), **extra)
 
     def save_csv(self, path: str) -> None:
         """Long-format CSV (t, body, kind, x, y, theta, omega) for pandas / spreadsheets.
@@ -163,7 +247,7 @@ class SimulationError(RuntimeError):
 
 def _validate(
     system: System, t_end: float, dt: float, method: str, save_every: int,
-    checkpoint_every: int, progress: object,
+    checkpoint_every: int, progress: object, t_start: float = 0.0,
 ) -> None:
     if not isinstance(system, System):
         raise ValueError(f"system must be an sd.System, got {type(system).__name__}")
@@ -171,8 +255,16 @@ def _validate(
         if (isinstance(v, bool) or not isinstance(v, (int, float, np.floating))
                 or not math.isfinite(v) or v <= 0):
             raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
-    if dt > t_end:
-        raise ValueError(f"dt must be <= t_end, got dt={dt!r} > t_end={t_end!r}")
+    if (isinstance(t_start, bool) or not isinstance(t_start, (int, float, np.floating))
+            or not math.isfinite(t_start)):
+        raise ValueError(f"t_start must be a finite number, got {t_start!r}")
+    if t_start >= t_end:
+        raise ValueError(f"t_end must be > t_start, got t_end={t_end!r} <= t_start={t_start!r}")
+    if dt > t_end - t_start:
+        if t_start == 0:
+            raise ValueError(f"dt must be <= t_end, got dt={dt!r} > t_end={t_end!r}")
+        raise ValueError(f"dt must be <= t_end - t_start, got dt={dt!r} > "
+                         f"{t_end - t_start!r}")
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     for name, v in (("save_every", save_every), ("checkpoint_every", checkpoint_every)):
@@ -195,6 +287,37 @@ def step_sizes(t_end: float, dt: float) -> np.ndarray:
     return steps
 
 
+def _check_resume(
+    system: System, resume: object, t_end: float, dt: float, method: str, lubrication: bool,
+    save_every: int, t_start: float, initial: object,
+) -> RunState:
+    """The :class:`RunState` of ``resume``, checked against this call's arguments."""
+    if not isinstance(resume, Trajectory) or resume.state is None:
+        raise ValueError("resume must be an sd.Trajectory with a .state (a checkpoint or a "
+                         "trajectory returned by sd.simulate), got "
+                         f"{type(resume).__name__}")
+    if t_start != 0.0 or initial is not None:
+        raise ValueError("resume excludes t_start and initial: the state comes from the "
+                         "checkpoint")
+    st = resume.state
+    for name, mine, theirs in (("dt", float(dt), st.dt), ("method", method, st.method),
+                               ("lubrication", lubrication, st.lubrication),
+                               ("save_every", save_every, st.save_every)):
+        if mine != theirs:
+            raise ValueError(f"resume: {name} must be the resumed run's ({theirs!r}), "
+                             f"got {mine!r}")
+    if st.centers.shape != (system.n_bodies, 2):
+        raise ValueError(f"resume: the checkpoint has {st.centers.shape[0]} bodies, the "
+                         f"system {system.n_bodies}")
+    old = step_sizes(st.t_end - st.t_start, st.dt)
+    new = step_sizes(float(t_end) - st.t_start, float(dt))
+    k = st.step
+    if k > old.size or not (k <= new.size and np.array_equal(old[:k], new[:k])):
+        raise ValueError(f"resume: t_end = {t_end!r} is not reached by continuing the run "
+                         f"(t_end {st.t_end!r}, {k} steps done, at t = {st.t!r})")
+    return st
+
+
 def simulate(
     system: System,
     t_end: float,
@@ -205,17 +328,37 @@ def simulate(
     progress: bool | Callable[[float, float], None] = False,
     checkpoint: str | None = None,
     checkpoint_every: int = 100,
+    *,
+    t_start: float = 0.0,
+    initial: tuple[np.ndarray, np.ndarray] | None = None,
+    resume: Trajectory | None = None,
+    max_steps: int | None = None,
+    meta: dict | None = None,
 ) -> Trajectory:
-    """Integrate the bodies of ``system`` from t = 0 to ``t_end`` with step ``dt``.
+    """Integrate the bodies of ``system`` from ``t_start`` (0) to ``t_end`` with step ``dt``.
 
-    The run ends exactly at ``t_end``: when ``t_end`` is not a multiple of ``dt``
-    the last step is shorter (AB2 uses its variable-step form there).
-    ``lubrication`` as in :func:`sd.solve` (default on).
+    The run ends exactly at ``t_end``: when ``t_end - t_start`` is not a multiple of
+    ``dt`` the last step is shorter (AB2 uses its variable-step form there).
+    ``lubrication`` as in :func:`sd.solve` (default on).  ``initial`` = (centres
+    (n_bodies, 2), angles (n_bodies,)) starts from another configuration than the
+    system's own (the wall rows and the Couette flow follow the time, from
+    ``t_start``).
+
+    Restart: the returned trajectory (and every checkpoint) carries its
+    :class:`RunState`; ``resume=traj`` (e.g. ``Trajectory.load_npz(checkpoint)``)
+    continues that run where it stopped, with the same ``dt``, ``method``,
+    ``lubrication`` and ``save_every`` (checked), and returns the whole trajectory
+    (the resumed part included).  With the same ``t_end`` the step sequence, and so
+    every number, is bit-identical to an uninterrupted run.  ``max_steps`` stops
+    after that many steps of this call (``meta["complete"]`` is then False), e.g. to
+    split a long run into jobs.  ``meta`` entries are added to the trajectory's
+    ``meta`` (written into every checkpoint).
 
     Nothing is lost on interruption: Ctrl-C (KeyboardInterrupt) ends the run and
     returns the trajectory up to the last completed step (``meta["interrupted"]``),
     and with ``checkpoint="run.npz"`` the saved states are also written there every
-    ``checkpoint_every`` steps and at the end (:meth:`Trajectory.load_npz` reads it).
+    ``checkpoint_every`` steps (counted from the run's start) and at the end
+    (:meth:`Trajectory.load_npz` reads it, atomically written).
 
     Faults never produce silent numbers: after each step the separations between
     different bodies are checked, and an overlap, a singular matrix or a non-finite
@@ -226,13 +369,23 @@ def simulate(
     ``progress=True`` prints a progress line to stderr about every 5 s of wall
     time; a callable is called as ``progress(t, t_end)`` after each step.
     """
-    _validate(system, t_end, dt, method, save_every, checkpoint_every, progress)
+    _validate(system, t_end, dt, method, save_every, checkpoint_every, progress, t_start)
     lubrication = as_bool("lubrication", lubrication)
-    steps = step_sizes(float(t_end), float(dt))
-    n_steps = steps.size
+    if max_steps is not None and (isinstance(max_steps, bool) or not isinstance(max_steps, int)
+                                  or max_steps < 0):
+        raise ValueError(f"max_steps must be None or an integer >= 0, got {max_steps!r}")
+    if meta is not None and not isinstance(meta, dict):
+        raise ValueError(f"meta must be a dict or None, got {type(meta).__name__}")
     nb = system.n_bodies
-
     walls = system.walls is not None
+    state0 = None
+    if resume is not None:
+        state0 = _check_resume(system, resume, t_end, dt, method, lubrication, save_every,
+                               t_start, initial)
+        t_start = state0.t_start
+    t_start = float(t_start)
+    steps = step_sizes(float(t_end) - t_start, float(dt))
+    n_steps = steps.size
 
     def rhs(c: np.ndarray, a: np.ndarray, t: float) -> tuple[np.ndarray, np.ndarray, dict]:
         st = solve_configuration(system, c, a, lubrication, t=t)
@@ -244,19 +397,62 @@ def simulate(
             raise FloatingPointError("the solve returned non-finite velocities or forces")
         return st.body_velocity, st.body_omega, obs
 
-    c = system.body_centers().copy()
-    a = system.body_angles().copy()
-    # saved states; Ω (and the wall observables) at a saved state come from the next
-    # step's first stage (ws lags ts by one)
-    ts, cs, as_, ws = [0.0], [c.copy()], [a.copy()], []
-    meta = {"dt": dt, "method": method, "lubrication": lubrication, "interrupted": False}
+    # the current state as ONE object (steps done, t, centres, angles, previous rhs,
+    # previous step), replaced by a single assignment so that an interrupt never sees
+    # half of it
+    prev: tuple[np.ndarray, np.ndarray] | None
+    if state0 is None:
+        if initial is None:
+            c, a = system.body_centers().copy(), system.body_angles().copy()
+        else:
+            try:
+                c = np.array(initial[0], dtype=float).reshape(nb, 2)
+                a = np.array(initial[1], dtype=float).reshape(nb)
+            except (TypeError, ValueError, IndexError):
+                raise ValueError(f"initial must be (centers (n_bodies, 2), angles (n_bodies,)) "
+                                 f"with n_bodies = {nb}") from None
+            system.check_overlaps(c, a)
+        cur = (0, t_start, c, a, None, float(dt))
+        # saved states (t, centres, angles); Ω (and the wall observables) at a saved
+        # state come from the next step's first stage (ws lags saved by one)
+        saved = [(t_start, c.copy(), a.copy())]
+        ws: list[dict] = []
+    else:
+        prev = None
+        if state0.prev_velocity is not None:
+            prev = (state0.prev_velocity.copy(), state0.prev_omega.copy())
+        cur = (state0.step, float(state0.t), state0.centers.copy(), state0.angles.copy(), prev,
+               float(dt if state0.h_prev is None else state0.h_prev))
+        r = resume
+        saved = [(float(r.t[i]), r.body_center[i].copy(), r.body_angle[i].copy())
+                 for i in range(r.t.size)]
+        ws = []
+        for i in range(r.t.size):
+            o = {"omega": r.body_omega[i].copy()}
+            if walls and r.wall_force is not None:
+                o.update(wall_force=r.wall_force[i], wall_torque=r.wall_torque[i],
+                         viscosity=r.viscosity[i], viscosity_stresslet=r.viscosity_stresslet[i])
+            ws.append(o)
+    run_meta = dict(resume.meta) if resume is not None else {}
+    run_meta.update(meta or {})
+    run_meta.update({"dt": dt, "method": method, "lubrication": lubrication,
+                     "interrupted": False, "t_start": t_start, "t_end": float(t_end),
+                     "save_every": save_every, "n_steps": int(n_steps)})
+    run_meta.pop("error", None)
+
+    def is_save(k: int) -> bool:
+        """Is the state after k completed steps a saved one?"""
+        return k == 0 or k % save_every == 0 or k == n_steps
 
     def snapshot(final_omega: bool = True) -> Trajectory:
+        done, t_cur, c_cur, a_cur, prv, hp = cur
+        if is_save(done) and saved[-1][0] != t_cur:
+            saved.append((t_cur, c_cur.copy(), a_cur.copy()))  # interrupted before the save
         om = list(ws)
-        n = len(ts)
+        n = len(saved)
         if len(om) < n and final_omega:
             try:
-                om.append(rhs(cs[-1], as_[-1], ts[-1])[2])
+                om.append(rhs(saved[-1][1], saved[-1][2], saved[-1][0])[2])
             except Exception:  # the last saved state itself cannot be solved
                 n -= 1
         n = min(n, len(om))
@@ -266,21 +462,32 @@ def simulate(
                       "viscosity_stresslet": ()}
             extra = {k: np.asarray([o[k] for o in om[:n]], dtype=float).reshape(-1, *shp)
                      for k, shp in shapes.items()}
-        return Trajectory(t=np.asarray(ts[:n]), body_center=np.asarray(cs[:n]),
-                          body_angle=np.asarray(as_[:n]),
+        state = RunState(step=done, t=t_cur, centers=c_cur.copy(), angles=a_cur.copy(),
+                         t_start=t_start, t_end=float(t_end), dt=float(dt), method=method,
+                         lubrication=lubrication, save_every=save_every,
+                         prev_velocity=None if prv is None else prv[0].copy(),
+                         prev_omega=None if prv is None else prv[1].copy(),
+                         h_prev=None if prv is None else hp)
+        m = dict(run_meta, steps_done=done, complete=done == n_steps)
+        return Trajectory(t=np.asarray([s[0] for s in saved[:n]], dtype=float),
+                          body_center=np.asarray([s[1] for s in saved[:n]],
+                                                 dtype=float).reshape(-1, nb, 2),
+                          body_angle=np.asarray([s[2] for s in saved[:n]],
+                                                dtype=float).reshape(-1, nb),
                           body_omega=np.asarray([o["omega"] for o in om[:n]],
                                                 dtype=float).reshape(-1, nb),
-                          n_fibers=len(system.fibers), meta=dict(meta), **extra)
+                          n_fibers=len(system.fibers), meta=m, state=state, **extra)
 
-    prev: tuple[np.ndarray, np.ndarray] | None = None
-    h_prev = float(dt)
-    t = 0.0
+    step0 = cur[0]
+    last_step = n_steps if max_steps is None else min(n_steps, step0 + max_steps)
     t0 = last = time.perf_counter()
     try:
-        for step, h in enumerate(steps):
+        for step in range(step0, last_step):
+            _, t, c, a, prev, h_prev = cur
+            h = float(steps[step])
             try:
                 k1 = rhs(c, a, t)
-                if len(ws) < len(ts):
+                if len(ws) < len(saved):
                     ws.append(k1[2])
                 if method == "euler":
                     c_new, a_new = c + h * k1[0], a + h * k1[1]
@@ -297,7 +504,7 @@ def simulate(
                     a_new = a + h / 6.0 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
                 system.check_overlaps(c_new, a_new)
             except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:
-                meta["error"] = f"{type(exc).__name__}: {exc}"
+                run_meta["error"] = f"{type(exc).__name__}: {exc}"
                 traj = snapshot()
                 if checkpoint:
                     traj.save_npz(checkpoint)
@@ -312,28 +519,25 @@ def simulate(
                     traj,
                     t_good,
                 ) from exc
-            c, a = c_new, a_new
-            prev, h_prev = k1, h
-            t = float(t_end) if step == n_steps - 1 else t + h
-            if (step + 1) % save_every == 0 or step == n_steps - 1:
-                ts.append(t)
-                cs.append(c.copy())
-                as_.append(a.copy())
+            t_new = float(t_end) if step == n_steps - 1 else t + h
+            cur = (step + 1, t_new, c_new, a_new, (k1[0], k1[1]), h)
+            if is_save(step + 1):
+                saved.append((t_new, c_new.copy(), a_new.copy()))
             if checkpoint and (step + 1) % checkpoint_every == 0:
                 snapshot().save_npz(checkpoint)
             if callable(progress):
-                progress(t, t_end)
+                progress(t_new, t_end)
             elif progress and time.perf_counter() - last > 5.0:
                 last = time.perf_counter()
                 print(
-                    f"  sd.simulate: t = {t:.4g} / {t_end:.4g} "
+                    f"  sd.simulate: t = {t_new:.4g} / {t_end:.4g} "
                     f"({time.perf_counter() - t0:.1f} s)",
                     file=sys.stderr,
                     flush=True,
                 )
     except KeyboardInterrupt:
-        meta["interrupted"] = True
-        print(f"  sd.simulate: interrupted at t = {ts[-1]:.4g}; returning the run so far",
+        run_meta["interrupted"] = True
+        print(f"  sd.simulate: interrupted at t = {cur[1]:.4g}; returning the run so far",
               file=sys.stderr, flush=True)
     traj = snapshot()
     if checkpoint:

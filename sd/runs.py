@@ -1,0 +1,655 @@
+r"""Long runs and sweeps: checkpoints, resume, outputs with provenance, Dask sweeps.
+
+One run (:func:`run_simulation`, ``sdfiber simulate CONFIG.toml``) writes into its folder:
+
+* ``checkpoint.npz`` — the trajectory so far with its :class:`sd.integrate.RunState`,
+  every ``output.checkpoint_every`` steps, atomically (temporary file + rename);
+  ``--resume`` continues from it, bit-identically to an uninterrupted run;
+* ``trajectory.npz`` (:meth:`sd.Trajectory.save_npz`: wall observables when there are
+  walls, ``meta_json`` with the config, seed and sdfiber version), and as
+  ``output.formats`` asks: ``spheres.pvd`` + ``vtu/spheres_NNNNNN.vtu`` (a VTU time
+  series, meshio; ParaView opens the ``.pvd``), ``spheres.xdmf`` (XDMF 3 temporal
+  collection, data inline), ``trajectory.csv`` (+ ``trajectory_walls.csv``).  Point
+  data: ``body`` (body index; wall spheres −1 lower, −2 upper when
+  ``output.wall_spheres``), ``theta``, ``omega``, ``radius``;
+* ``run.json`` — the provenance sidecar: sdfiber version, seed, the normalised and the
+  raw config, its hash, status, progress, timings;
+* ``complete.json`` — the completion marker, written last and atomically, naming the
+  config hash.  A folder with it holds a finished run that is never recomputed.
+
+A sweep (:func:`load_sweep`, :func:`run_sweep`, ``sdfiber sweep SWEEP.toml``) is a list
+of such runs built from a base config and overrides, run on Dask (a ``LocalCluster``
+of single-threaded worker processes by default, or an existing scheduler).  Runs whose
+folder has the marker are skipped and unfinished ones resume from their checkpoint, so
+a sweep killed midway and restarted loses nothing and redoes nothing.
+
+Sweep file::
+
+    base = "dilute_fibers.toml"      # the base config (path relative to this file), or a
+                                     # [base] table holding a whole config
+    folder = "sweeps/phi"            # runs go to FOLDER/<run name> [sweeps/<file stem>]
+    [overrides]                      # dotted keys set in every run
+    "time.t_end" = 20.0
+    [grid]                           # the Cartesian product of these lists
+    "suspension.areal_fraction" = [0.05, 0.1]
+    seed = [1, 2]
+    [[runs]]                         # and/or explicit runs (overrides; "name" optional)
+    name = "spheres"
+    "suspension.aspect_ratio" = 1
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import math
+import os
+import platform
+import re
+import sys
+import time
+import uuid
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sd.config import RunConfig, apply_overrides, config_from_dict
+from sd.integrate import SimulationError, Trajectory, simulate, step_sizes
+
+__all__ = [
+    "RunResult",
+    "run_simulation",
+    "config_hash",
+    "is_complete",
+    "Sweep",
+    "SweepRun",
+    "load_sweep",
+    "run_sweep",
+    "CHECKPOINT",
+    "MARKER",
+    "SIDECAR",
+    "WORKER_ENV",
+]
+
+CHECKPOINT = "checkpoint.npz"
+MARKER = "complete.json"
+SIDECAR = "run.json"
+#: Environment of sweep worker processes: one thread each (numba, OpenMP, BLAS).
+WORKER_ENV = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+              "MKL_NUM_THREADS": "1"}
+_OUTPUTS = ("trajectory.npz", "trajectory.csv", "trajectory_walls.csv", "spheres.pvd",
+            "spheres.xdmf", SIDECAR, CHECKPOINT, MARKER)
+
+
+def _version() -> str:
+    import sd
+
+    return str(sd.__version__)
+
+
+def _numba_threads() -> int | None:
+    try:
+        import numba
+
+        return int(numba.get_num_threads())
+    except Exception:  # pragma: no cover
+        return None
+
+
+def _now() -> str:
+    return time.strftime("%Y-%m-%dT%H:%M:%S%z")
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` atomically (temporary file in the same folder + rename)."""
+    path = Path(path)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    with open(tmp, "w") as fh:
+        fh.write(text)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
+
+
+def config_hash(config: RunConfig) -> str:
+    """SHA-256 of the config's physics and time stepping (``[output]`` excluded): two
+    configs with the same hash describe the same run."""
+    d = config.to_dict()
+    d.pop("output", None)
+    return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()
+
+
+def is_complete(folder: str | Path, config: RunConfig | None = None) -> bool:
+    """Does ``folder`` hold a finished run (the marker), of ``config`` if given?
+
+    A marker of a different config raises ``ValueError``: the folder belongs to
+    another run and is not silently reused or overwritten.
+    """
+    marker = Path(folder) / MARKER
+    if not marker.is_file():
+        return False
+    if config is not None:
+        try:
+            got = json.loads(marker.read_text()).get("config_hash")
+        except (OSError, json.JSONDecodeError):
+            got = None
+        if got != config_hash(config):
+            raise ValueError(f"{folder} holds a finished run of a different config (hash "
+                             f"{got}); remove the folder or choose another output.folder")
+    return True
+
+
+@dataclass
+class RunResult:
+    """What :func:`run_simulation` did.
+
+    ``status``: "complete" (ran to t_end now), "already-complete" (the folder held the
+    finished run), "stopped" (``max_steps`` reached; resume later), "interrupted"
+    (Ctrl-C; the checkpoint holds the run), "failed" (:class:`sd.SimulationError`;
+    ``message`` says why).
+    """
+
+    folder: Path
+    status: str
+    message: str = ""
+    trajectory: Trajectory | None = None
+    steps_done: int = 0
+    n_steps: int = 0
+    wall_time: float = 0.0
+    files: list[str] = field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        """True when the run is finished."""
+        return self.status in ("complete", "already-complete")
+
+
+# ----------------------------------------------------------------------------------------
+# Outputs
+# ----------------------------------------------------------------------------------------
+
+
+def _frames(system: Any, traj: Trajectory, wall_spheres: bool
+            ) -> list[tuple[float, np.ndarray, dict[str, np.ndarray]]]:
+    """(t, points (n, 3), point data) for each saved time."""
+    body = system.body_of_sphere()
+    out = []
+    for i, t in enumerate(traj.t):
+        x = system.sphere_positions(traj.body_center[i], traj.body_angle[i])
+        data = {"body": body.astype(np.int32), "theta": traj.body_angle[i][body],
+                "omega": traj.body_omega[i][body]}
+        if wall_spheres and system.walls is not None:
+            w = system.walls.wall_positions(float(t))
+            n = system.walls.n_per_wall
+            x = np.concatenate([x, w])
+            data = {"body": np.concatenate([data["body"], np.full(n, -1, np.int32),
+                                            np.full(n, -2, np.int32)]),
+                    "theta": np.concatenate([data["theta"], np.zeros(2 * n)]),
+                    "omega": np.concatenate([data["omega"], np.zeros(2 * n)])}
+        data["radius"] = np.ones(x.shape[0])
+        out.append((float(t), x, data))
+    return out
+
+
+def _write_vtu_series(folder: Path, frames: list, info: dict) -> list[str]:
+    """VTU per saved time (meshio) and the ``spheres.pvd`` collection with the times."""
+    import meshio
+
+    (folder / "vtu").mkdir(exist_ok=True)
+    rows = []
+    for i, (t, x, data) in enumerate(frames):
+        rel = f"vtu/spheres_{i:06d}.vtu"
+        cells = [("vertex", np.arange(x.shape[0]).reshape(-1, 1))]
+        meshio.Mesh(x, cells, point_data=data).write(folder / rel)
+        rows.append(f'    <DataSet timestep="{t!r}" group="" part="0" file="{rel}"/>')
+    comment = json.dumps(info, sort_keys=True).replace("--", "- -")
+    text = ('<?xml version="1.0"?>\n'
+            f"<!-- sdfiber {comment} -->\n"
+            '<VTKFile type="Collection" version="0.1" byte_order="LittleEndian">\n'
+            "  <Collection>\n" + "\n".join(rows) + "\n  </Collection>\n</VTKFile>\n")
+    atomic_write_text(folder / "spheres.pvd", text)
+    return ["spheres.pvd", "vtu/"]
+
+
+def _xml_array(a: np.ndarray) -> str:
+    a = np.asarray(a)
+    if a.dtype.kind in "iu":
+        return " ".join(str(int(v)) for v in a.ravel())
+    return " ".join(repr(float(v)) for v in a.ravel())
+
+
+def _write_xdmf(folder: Path, frames: list, info: dict) -> list[str]:
+    """``spheres.xdmf``: an XDMF 3 temporal collection of polyvertex grids, data inline."""
+    from xml.sax.saxutils import quoteattr
+
+    lines = ['<?xml version="1.0"?>', '<Xdmf Version="3.0">', "  <Domain>",
+             f'    <Information Name="sdfiber" Value={quoteattr(json.dumps(info))}/>',
+             '    <Grid Name="spheres" GridType="Collection" CollectionType="Temporal">']
+    for i, (t, x, data) in enumerate(frames):
+        n = x.shape[0]
+        lines += [f'      <Grid Name="t{i}" GridType="Uniform">',
+                  f'        <Time Value="{t!r}"/>',
+                  f'        <Topology TopologyType="Polyvertex" NumberOfElements="{n}" '
+                  'NodesPerElement="1">',
+                  f'          <DataItem Dimensions="{n} 1" NumberType="Int" Format="XML">'
+                  f"{_xml_array(np.arange(n))}</DataItem>",
+                  "        </Topology>",
+                  '        <Geometry GeometryType="XYZ">',
+                  f'          <DataItem Dimensions="{n} 3" NumberType="Float" Precision="8" '
+                  f'Format="XML">{_xml_array(x)}</DataItem>',
+                  "        </Geometry>"]
+        for name, v in data.items():
+            kind = 'NumberType="Int"' if v.dtype.kind in "iu" else (
+                'NumberType="Float" Precision="8"')
+            lines += [f'        <Attribute Name="{name}" AttributeType="Scalar" Center="Node">',
+                      f'          <DataItem Dimensions="{n}" {kind} Format="XML">'
+                      f"{_xml_array(v)}</DataItem>",
+                      "        </Attribute>"]
+        lines.append("      </Grid>")
+    lines += ["    </Grid>", "  </Domain>", "</Xdmf>", ""]
+    atomic_write_text(folder / "spheres.xdmf", "\n".join(lines))
+    return ["spheres.xdmf"]
+
+
+def write_outputs(folder: Path, config: RunConfig, system: Any, traj: Trajectory,
+                  info: dict) -> list[str]:
+    """Write the formats ``config.output.formats`` asks for; returns the files written."""
+    files = []
+    fmts = config.output.formats
+    if "npz" in fmts:
+        traj.save_npz(str(folder / "trajectory.npz"))
+        files.append("trajectory.npz")
+    if "csv" in fmts:
+        traj.save_csv(str(folder / "trajectory.csv"))
+        files += ["trajectory.csv"] + (["trajectory_walls.csv"] if traj.wall_force is not None
+                                       else [])
+    if "vtu" in fmts or "xdmf" in fmts:
+        frames = _frames(system, traj, config.output.wall_spheres)
+        if "vtu" in fmts:
+            files += _write_vtu_series(folder, frames, info)
+        if "xdmf" in fmts:
+            files += _write_xdmf(folder, frames, info)
+    return files
+
+
+# ----------------------------------------------------------------------------------------
+# One run
+# ----------------------------------------------------------------------------------------
+
+
+def _sidecar(folder: Path, base: dict, **updates: Any) -> None:
+    doc = dict(base, **updates, updated_at=_now())
+    atomic_write_text(folder / SIDECAR, json.dumps(doc, indent=2, sort_keys=True, default=str))
+
+
+def _clear(folder: Path) -> None:
+    """Remove the outputs of an earlier run from ``folder`` (only sdfiber's own files)."""
+    import shutil
+
+    for name in _OUTPUTS:
+        p = folder / name
+        if p.is_file():
+            p.unlink()
+    if (folder / "vtu").is_dir():
+        shutil.rmtree(folder / "vtu")
+
+
+def run_simulation(
+    config: RunConfig,
+    folder: str | Path | None = None,
+    *,
+    resume: bool = False,
+    force: bool = False,
+    progress: bool = True,
+    max_steps: int | None = None,
+    callback: Callable[[int, float], None] | None = None,
+) -> RunResult:
+    """Run the simulation ``config`` describes into ``folder`` (default ``config.folder``).
+
+    ``resume=True`` continues from the folder's checkpoint (or starts when there is
+    none; returns at once when the folder already holds the finished run); without it
+    a folder holding a run is refused unless ``force=True`` (which deletes its outputs).
+    The continued run is bit-identical to an uninterrupted one: same step sequence,
+    same state bits (:class:`sd.integrate.RunState`), and the rebuilt initial system is
+    checked against the checkpoint's.  ``progress`` shows a tqdm bar with ETA on
+    stderr; ``max_steps`` stops after that many steps (checkpoint written, status
+    "stopped": split a long run over jobs); ``callback(steps_done, t)`` is called after
+    every step.  A config whose system cannot be built (overlap, unreachable areal
+    fraction) raises ``ValueError``; a run stopped by :class:`sd.SimulationError` returns
+    status "failed" (the checkpoint keeps the run up to the last good step).
+    """
+    folder = Path(folder) if folder is not None else config.folder
+    if folder.exists() and not folder.is_dir():
+        raise ValueError(f"output.folder {folder} exists and is not a folder")
+    chash = config_hash(config)
+    ckpt = folder / CHECKPOINT
+    n_steps = step_sizes(config.time.t_end, config.time.dt).size
+    if is_complete(folder, config) and not force:
+        if resume:
+            return RunResult(folder, "already-complete", "the folder holds the finished run",
+                             steps_done=n_steps, n_steps=n_steps)
+        raise ValueError(f"{folder} already holds the finished run; use --force to run it "
+                         "again (deletes its outputs)")
+    if ckpt.exists() and not (resume or force):
+        raise ValueError(f"{folder} holds a checkpoint of an unfinished run; use --resume to "
+                         "continue it or --force to start over")
+    if force:
+        _clear(folder)
+    system = config.build_system()  # ValueError: overlap, phi out of reach, ...
+    folder.mkdir(parents=True, exist_ok=True)
+
+    info = {"sdfiber_version": _version(), "seed": config.seed, "config": config.to_dict(),
+            "config_hash": chash, "config_source": config.source}
+    previous = None
+    if resume and ckpt.exists():
+        previous = Trajectory.load_npz(str(ckpt))
+        if previous.meta.get("config_hash") != chash:
+            raise ValueError(f"{ckpt} was written by a different config (hash "
+                             f"{previous.meta.get('config_hash')}, now {chash}); resume needs "
+                             "the same config, or use --force to start over")
+        if previous.state is None or not (
+                np.array_equal(previous.body_center[0], system.body_centers())
+                and np.array_equal(previous.body_angle[0], system.body_angles())):
+            raise ValueError(f"{ckpt}: the rebuilt initial configuration differs from the "
+                             "checkpointed run's; cannot resume bit-identically")
+    done0 = previous.state.step if previous is not None else 0
+    base = dict(info, config_raw=config.raw, python=platform.python_version(),
+                numpy=np.__version__, n_bodies=system.n_bodies, n_spheres=system.n_spheres,
+                n_steps=n_steps, started_at=_now(), output_folder=str(folder),
+                resumed_from_step=done0, numba_threads=_numba_threads())
+    if system.walls is not None or system.box is not None:
+        from sd.suspension import areal_fraction
+
+        base["areal_fraction"] = areal_fraction(system)
+    _sidecar(folder, base, status="running", steps_done=done0)
+
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=n_steps, initial=done0, unit="step", desc=config.name,
+                   file=sys.stderr, dynamic_ncols=True)
+    count = [done0]
+
+    def on_step(t: float, t_end: float) -> None:
+        count[0] += 1
+        if bar is not None:
+            bar.update(1)
+            bar.set_postfix_str(f"t={t:.4g}/{t_end:.4g}", refresh=False)
+        if callback is not None:
+            callback(count[0], t)
+
+    tc = config.time
+    w0 = time.perf_counter()
+    try:
+        traj = simulate(system, tc.t_end, tc.dt, method=tc.method,
+                        lubrication=config.solver.lubrication, save_every=tc.save_every,
+                        progress=on_step, checkpoint=str(ckpt),
+                        checkpoint_every=config.output.checkpoint_every, resume=previous,
+                        max_steps=max_steps, meta=info)
+    except SimulationError as exc:
+        wall = time.perf_counter() - w0
+        _sidecar(folder, base, status="failed", error=str(exc), t_reached=exc.time,
+                 wall_time_s=wall)
+        return RunResult(folder, "failed", str(exc), exc.trajectory,
+                         n_steps=n_steps, wall_time=wall)
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - w0
+    done = traj.state.step
+    t_reached = traj.state.t
+    if not traj.meta.get("complete"):
+        status = "interrupted" if traj.meta.get("interrupted") else "stopped"
+        _sidecar(folder, base, status=status, steps_done=done, t_reached=t_reached,
+                 wall_time_s=wall)
+        return RunResult(folder, status, f"{status} at t = {t_reached:.6g} after {done} of "
+                         f"{n_steps} steps; continue with --resume", traj, done, n_steps, wall)
+    files = write_outputs(folder, config, system, traj, info)
+    _sidecar(folder, base, status="complete", steps_done=done, t_reached=t_reached,
+             wall_time_s=wall, files=files)
+    atomic_write_text(folder / MARKER, json.dumps(
+        {"config_hash": chash, "finished_at": _now(), "run_id": uuid.uuid4().hex,
+         "sdfiber_version": _version(), "t_end": t_reached, "steps": done}, indent=2))
+    return RunResult(folder, "complete", f"finished t = {t_reached:.6g} ({done} steps)", traj,
+                     done, n_steps, wall, files)
+
+
+# ----------------------------------------------------------------------------------------
+# Sweeps
+# ----------------------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class SweepRun:
+    """One run of a sweep: its ``name``, ``folder``, the ``overrides`` applied to the base
+    config and the resulting config ``data`` (a parsed-TOML dict, validated)."""
+
+    name: str
+    folder: Path
+    overrides: dict
+    data: dict
+    source: str | None = None
+
+    def config(self) -> RunConfig:
+        """The validated :class:`RunConfig`."""
+        return config_from_dict(self.data, source=self.source)
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A list of independent runs (see the module docstring for the file format)."""
+
+    runs: tuple[SweepRun, ...]
+    folder: Path
+    source: str | None = None
+
+
+_SWEEP_KEYS = ("base", "folder", "grid", "runs", "overrides")
+
+
+def _slug(v: Any) -> str:
+    s = "-".join(str(x) for x in v) if isinstance(v, (list, tuple)) else str(v)
+    return re.sub(r"[^A-Za-z0-9.+-]", "_", s)
+
+
+def sweep_from_dict(doc: dict, root: Path = Path("."), source: str | None = None) -> Sweep:
+    """Validate a parsed sweep file; every run's config is validated too."""
+    from sd.config import _flatten, tomllib
+
+    where = f"{source}: " if source else ""
+    unknown = sorted(set(doc) - set(_SWEEP_KEYS))
+    if unknown:
+        raise ValueError(f"{where}{unknown[0]}: unknown key; allowed: {', '.join(_SWEEP_KEYS)}")
+    if "base" not in doc:
+        raise ValueError(f"{where}base is required: a config file name or a [base] table")
+    base = doc["base"]
+    base_source = source
+    if isinstance(base, str):
+        p = root / base
+        try:
+            with open(p, "rb") as fh:
+                base = tomllib.load(fh)
+        except FileNotFoundError:
+            raise ValueError(f"{where}base: no such config file {p}") from None
+        except tomllib.TOMLDecodeError as exc:
+            raise ValueError(f"{where}base: {p} is not valid TOML: {exc}") from None
+        base_source = str(p)
+    elif not isinstance(base, dict):
+        raise ValueError(f"{where}base must be a file name or a table, got {base!r}")
+    folder = doc.get("folder", f"sweeps/{Path(source).stem if source else 'sweep'}")
+    if not isinstance(folder, str):
+        raise ValueError(f"{where}folder must be a string, got {folder!r}")
+    fixed = doc.get("overrides", {})
+    grid = doc.get("grid", {})
+    explicit = doc.get("runs", [])
+    if not isinstance(fixed, dict):
+        raise ValueError(f"{where}overrides must be a table, got {fixed!r}")
+    if not isinstance(grid, dict):
+        raise ValueError(f"{where}grid must be a table of lists, got {grid!r}")
+    if not isinstance(explicit, list) or not all(isinstance(r, dict) for r in explicit):
+        raise ValueError(f"{where}runs must be an array of tables ([[runs]])")
+    grid = _flatten(grid)
+    for k, v in grid.items():
+        if not isinstance(v, list) or not v:
+            raise ValueError(f"{where}grid.{k} must be a non-empty list of values, got {v!r}")
+    combos: list[tuple[str | None, dict]] = []
+    if grid:
+        keys = list(grid)
+        leaves = [k.split(".")[-1] for k in keys]
+        labels = [leaf if leaves.count(leaf) == 1 else k for k, leaf in zip(keys, leaves,
+                                                                            strict=True)]
+        for values in itertools.product(*(grid[k] for k in keys)):
+            combos.append(("__".join(f"{lab}-{_slug(v)}" for lab, v in
+                                     zip(labels, values, strict=True)),
+                           dict(zip(keys, values, strict=True))))
+    for i, r in enumerate(explicit):
+        r = dict(r)
+        name = r.pop("name", None)
+        if name is not None and not isinstance(name, str):
+            raise ValueError(f"{where}runs[{i}].name must be a string, got {name!r}")
+        combos.append((_slug(name) if name else f"run-{i:03d}", _flatten(r)))
+    if not combos:
+        combos.append(("base", {}))
+    runs = []
+    seen: set[str] = set()
+    for name, over in combos:
+        if name in seen:
+            raise ValueError(f"{where}two runs are named {name!r}; give the [[runs]] names")
+        seen.add(name)
+        run_folder = Path(folder) / name
+        merged = dict(_flatten(fixed), **over)
+        data = apply_overrides(base, dict(merged, **{"output.folder": str(run_folder)}))
+        try:
+            config_from_dict(data, source=base_source)
+        except ValueError as exc:
+            raise ValueError(f"{where}run {name}: {exc}") from None
+        runs.append(SweepRun(name, run_folder, merged, data, base_source))
+    return Sweep(tuple(runs), Path(folder), source)
+
+
+def load_sweep(path: str | Path) -> Sweep:
+    """Read and validate a sweep file (TOML)."""
+    from sd.config import tomllib
+
+    p = Path(path)
+    try:
+        with open(p, "rb") as fh:
+            doc = tomllib.load(fh)
+    except FileNotFoundError:
+        raise ValueError(f"{p}: no such sweep file") from None
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"{p}: not valid TOML: {exc}") from None
+    return sweep_from_dict(doc, root=p.parent, source=str(p))
+
+
+def _run_one(data: dict, source: str | None) -> dict:
+    """Worker task: run (or resume) one sweep run; never raises (status "failed")."""
+    for k, v in WORKER_ENV.items():
+        os.environ.setdefault(k, v)
+    try:
+        import numba
+
+        numba.set_num_threads(1)
+    except Exception:  # pragma: no cover - numba missing or thread pool fixed
+        pass
+    w0 = time.perf_counter()
+    try:
+        cfg = config_from_dict(data, source=source)
+        res = run_simulation(cfg, resume=True, progress=False)
+        return {"folder": str(res.folder), "status": res.status, "message": res.message,
+                "wall_time": time.perf_counter() - w0}
+    except Exception as exc:  # a bad run must not take the sweep down
+        return {"folder": str(data.get("output", {}).get("folder")), "status": "failed",
+                "message": f"{type(exc).__name__}: {exc}", "wall_time": time.perf_counter() - w0}
+
+
+def run_sweep(
+    sweep: Sweep,
+    scheduler: str | None = None,
+    n_workers: int | None = None,
+    echo: Callable[[str], None] | None = print,
+) -> list[dict]:
+    """Run every unfinished run of ``sweep``; returns one result dict per run.
+
+    ``scheduler``: None starts a Dask ``LocalCluster`` on this machine (``n_workers``
+    processes, default the number of cores, one thread each, with :data:`WORKER_ENV`);
+    an address (``tcp://host:8786``) uses that cluster; ``"threads"`` an in-process
+    Dask cluster (one worker thread; for tests); ``"sync"`` runs in this process
+    without Dask.  Runs whose folder has the completion marker are skipped (a marker of
+    another config is a ``ValueError`` before anything starts); unfinished runs resume
+    from their checkpoints.  Results: ``name``, ``folder``, ``status`` ("complete",
+    "skipped", "failed", ...), ``message``, ``wall_time``.
+    """
+    say = echo or (lambda s: None)
+    sweep.folder.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(sweep.folder / "sweep.json", json.dumps(
+        {"source": sweep.source, "sdfiber_version": _version(),
+         "runs": [{"name": r.name, "folder": str(r.folder), "overrides": r.overrides}
+                  for r in sweep.runs]}, indent=2, sort_keys=True, default=str))
+    results: dict[str, dict] = {}
+    pending = []
+    for r in sweep.runs:
+        if is_complete(r.folder, r.config()):
+            results[r.name] = {"name": r.name, "folder": str(r.folder), "status": "skipped",
+                               "message": "already complete", "wall_time": 0.0}
+        else:
+            pending.append(r)
+    say(f"sweep: {len(sweep.runs)} runs, {len(sweep.runs) - len(pending)} already complete, "
+        f"{len(pending)} to run")
+    if pending and scheduler == "sync":
+        for r in pending:
+            results[r.name] = dict(_run_one(r.data, r.source), name=r.name)
+            say(f"  {r.name}: {results[r.name]['status']}")
+    elif pending:
+        from dask.distributed import Client, LocalCluster, as_completed
+
+        cluster = None
+        if scheduler is None:
+            n = n_workers or os.cpu_count() or 1
+            cluster = LocalCluster(n_workers=min(n, len(pending)), threads_per_worker=1,
+                                   processes=True, env=dict(WORKER_ENV),
+                                   dashboard_address=None)
+            client = Client(cluster)
+        elif scheduler == "threads":
+            cluster = LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                   dashboard_address=None)
+            client = Client(cluster)
+        else:
+            client = Client(scheduler)
+        try:
+            futures = client.map(_run_one, [r.data for r in pending],
+                                 [r.source for r in pending],
+                                 key=[f"sdfiber-{r.name}-{uuid.uuid4().hex[:8]}"
+                                      for r in pending], pure=False)
+            name_of = {f.key: r.name for f, r in zip(futures, pending, strict=True)}
+            for fut in as_completed(futures):
+                name = name_of[fut.key]
+                try:
+                    res = fut.result()
+                except Exception as exc:  # the worker died, etc.
+                    res = {"folder": "", "status": "failed",
+                           "message": f"{type(exc).__name__}: {exc}", "wall_time": math.nan}
+                results[name] = dict(res, name=name)
+                say(f"  {name}: {res['status']} ({res['wall_time']:.1f} s)")
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    return [results[r.name] for r in sweep.runs]
+
+
+def summarise(results: list[dict]) -> tuple[int, str]:
+    """(exit status, summary line): 1 if any run failed or is unfinished, else 0."""
+    counts: dict[str, int] = {}
+    for r in results:
+        counts[r["status"]] = counts.get(r["status"], 0) + 1
+    bad = sum(v for k, v in counts.items() if k not in ("complete", "skipped",
+                                                           "already-complete"))
+    line = ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
+    return (1 if bad else 0), line
+
