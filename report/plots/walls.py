@@ -154,3 +154,92 @@ def convergence(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     axes[0][0].legend(fontsize=7)
     return [(_save(fig, outdir, "wall_convergence.png"),
              "Rotation period of an a_r = 4 fiber near the wall against each cell parameter.")]
+
+
+@figure_for("wall_study")
+def wall_study_figures(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
+    """Figs 3–8a analogues: θ(t), period against L/2l, centroid traces, F_y, T_z, η_r vs θ."""
+    runs = case["data"]["runs"]
+    out = []
+    ars = sorted({r["a_r"] for r in runs})
+    # Fig 3: θ(t) traces with Jeffery (same start, nominal and cell shear)
+    fig, axes = plt.subplots(1, len(ars), figsize=(3.4 * len(ars), 3.0), squeeze=False)
+    for ax, a in zip(axes[0], ars, strict=True):
+        for r in (r for r in runs if r["a_r"] == a):
+            tr = r["trace"]
+            ax.plot(tr["t"], tr["theta"], label=f"L/2l = {r['L2l']:g}")
+        ax.set_title(f"$a_r$ = {a}")
+        ax.set_xlabel(r"$\dot\gamma t$ (nominal $2U/H$)")
+    axes[0][0].set_ylabel(r"$\theta$ (rad)")
+    axes[0][0].legend(fontsize=7)
+    out.append((_save(fig, outdir, "wall_study_theta.png"),
+                "Fig 3 analogue: θ(t) of a fiber started upright at several L/2l (H = 40)."))
+    # Fig 4: period against L/2l
+    fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.4))
+    for a in ars:
+        rr = sorted((r for r in runs if r["a_r"] == a), key=lambda r: r["L2l"])
+        x = [r["L2l_actual"] for r in rr]
+        axes[0].plot(x, [r["T_over_jhp"] for r in rr], "o-", label=f"$a_r$ = {a}")
+        axes[1].plot(x, [r["T_over_unbounded"] for r in rr], "o-", label=f"$a_r$ = {a}")
+    axes[0].set_ylabel(r"$T / T_{Jeffery+HP}$ (nominal $\dot\gamma$)")
+    axes[1].set_ylabel(r"$T\dot\gamma_{cell} / T_{unbounded\ SD}$")
+    for ax in axes:
+        ax.axhline(1.0, color="k", lw=0.5)
+        ax.set_xlabel("L/2l")
+        ax.legend(fontsize=7)
+    out.append((_save(fig, outdir, "wall_study_period.png"),
+                "Fig 4 analogue: rotation period against the centroid distance L/2l, against "
+                "Jeffery + Harris–Pitman at the nominal shear rate (left) and against the "
+                "unbounded SD fiber at the cell's measured shear rate (right)."))
+    # Fig 5: centroid traces
+    fig, axes = plt.subplots(1, len(ars), figsize=(3.4 * len(ars), 3.0), squeeze=False)
+    for ax, a in zip(axes[0], ars, strict=True):
+        for r in (r for r in runs if r["a_r"] == a):
+            tr = r["trace"]
+            ax.plot(tr["t"], np.asarray(tr["y"]) / (2 * a), label=f"L/2l = {r['L2l']:g}")
+        ax.set_title(f"$a_r$ = {a}")
+        ax.set_xlabel(r"$\dot\gamma t$")
+    axes[0][0].set_ylabel("$y_c/2l$")
+    axes[0][0].legend(fontsize=7)
+    out.append((_save(fig, outdir, "wall_study_centroid.png"),
+                "Fig 5 analogue: centroid height y_c(t) (continuous through the periodic x "
+                "boundary; no jumps)."))
+    # Figs 6, 7, 8a: against θ over the period window
+    fig, axes = plt.subplots(1, 3, figsize=(12.0, 3.3))
+    for r in runs:
+        tr = r["trace"]
+        t = np.asarray(tr["t"])
+        w0, w1 = tr["period_window"]
+        m = (t >= w0) & (t <= w1)
+        th = np.degrees(np.mod(np.asarray(tr["theta"]), np.pi))[m]
+        o = np.argsort(th)
+        lab = f"$a_r$={r['a_r']}, L/2l={r['L2l']:g}"
+        axes[0].plot(th[o], np.asarray(tr["fy"])[m][o], ".", ms=3, label=lab)
+        axes[1].plot(th[o], np.asarray(tr["tz"])[m][o], ".", ms=3, label=lab)
+        axes[2].plot(th[o], np.asarray(tr["eta"])[m][o], ".", ms=3, label=lab)
+    for ax, lab in zip(axes, ("lift $F_y$ on the lower wall", "torque $T_z$ on the lower wall "
+                              "(minus empty cell)", r"$\eta_r$ (wall shear force)"),
+                       strict=True):
+        ax.set_xlabel(r"$\theta$ (deg)")
+        ax.set_ylabel(lab)
+    axes[0].legend(fontsize=6)
+    out.append((_save(fig, outdir, "wall_study_wall_forces.png"),
+                "Figs 6, 7, 8a analogues: lift and torque on the lower wall and the relative "
+                "viscosity against the fiber angle over one period."))
+    return out
+
+
+@section_text_for("wall_study")
+def wall_study_claims(case: dict[str, Any]) -> str:
+    """The paper's claims, point by point."""
+    rows = case["data"]["claims"]
+    lines = ["**The paper's claims against this study.**", "",
+             "| paper says | we find | agree? |", "|---|---|---|"]
+    lines += [f"| {c['paper']} | {c['found']} | {c['agree']} |" for c in rows]
+    lines.append("")
+    lines.append(
+        "Where we disagree the causes are the model, not noise: our walls slip (the bumpy, "
+        "leaky row of spheres of `wall_cell_z`), our fibers are exactly rigid (no penalty "
+        "scheme), and near a plane we use the exact sphere–plane resistance where the paper "
+        "used its lubrication asymptotes.")
+    return "\n".join(lines)

@@ -1,0 +1,237 @@
+"""The single-fiber wall study (issue 9): the paper's Figs 3–8a in the SD wall cell.
+
+One rigid fiber of a_r touching spheres between the walls (H = 40, the default cell of
+``wall_cell_z``), started upright (θ = π/2) with its centroid at L/2l (L the centroid's
+distance from the lower plane, 2l = 2 a_r the fiber length), run for two full periods
+after the first half turn.  From each run:
+
+* the period T (from the upright crossings after the first half turn) against Jeffery's
+  with the Harris–Pitman r_e (paper eq 11) and against the unbounded SD period at the
+  cell's measured shear rate (probe fit of the empty cell, ``wall_cell_z``);
+* the centroid trace: the pole-vault amplitude of y_c and the drift per period;
+* the lift F_y and torque T_z on the lower wall against θ (torque minus the particle-free
+  background) and the angles of their extrema;
+* η_r(θ) from the wall shear force and its period average, beside the stresslet estimate.
+
+Time is in units of the nominal 1/γ̇ = H/(2U) unless a ratio says otherwise.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from concurrent.futures import ProcessPoolExecutor
+from typing import Any
+
+import numpy as np
+from scipy.integrate import trapezoid
+
+import sd
+from benchmarks.registry import CaseResult, Metric, RunContext, register
+from reference import jeffery
+
+GAP = 40.0
+#: the paper's centroid positions L/2l, and a far one
+POSITIONS = (0.625, 0.667, 0.75, 1.0, 1.667, 2.5, 5.0)
+
+
+def run_fiber(a_r: int, L2l: float, dt_gamma: float = 0.1, spacing: float = 2.0,
+              periods: float = 2.0) -> dict[str, Any]:
+    """Simulate one fiber and reduce its trajectory (see the module docstring)."""
+    from benchmarks.cases.walls import profile_fit, unbounded_period
+    from sd.solver import empty_cell_torque
+
+    walls = sd.Walls(gap=GAP, spacing=spacing)
+    g = walls.shear_rate
+    fit = profile_fit(walls, np.linspace(8.0, GAP - 8.0, 7))
+    g_cell = fit["gamma_ratio"] * g
+    Tu = unbounded_period(a_r)  # γ̇T in unbounded shear
+    yc = min(L2l * 2.0 * a_r, 0.5 * GAP)  # "far" is at most mid-gap
+    system = sd.System(fibers=[sd.Fiber(a_r, (0.5 * walls.length, yc), math.pi / 2)],
+                       walls=walls)
+    # long enough for the first half turn and `periods` periods even if 1.5 times slower
+    t_end = (0.5 + periods) * 1.5 * Tu / g_cell
+    traj = sd.simulate(system, t_end=t_end, dt=dt_gamma / g, save_every=1)
+    tc = sd.half_turn_times(traj)
+    after = tc[1:]
+    if after.size < 3:
+        raise RuntimeError(f"a_r={a_r} L/2l={L2l}: only {tc.size} upright crossings")
+    n_half = min(after.size - 1, int(round(2 * periods)))
+    T = 2.0 * (after[n_half] - after[0]) / n_half
+    t = traj.t
+    sel = (t >= after[0]) & (t <= after[0] + T)  # one period after the first half turn
+    y = traj.fiber_center[:, 0, 1]
+    x = traj.fiber_center[:, 0, 0]
+    th = np.mod(traj.fiber_angle[:, 0], math.pi)  # θ in [0, π)
+    bg = np.array([empty_cell_torque(walls, tt)[0] for tt in t])
+    fy = traj.wall_force[:, 0, 1]
+    tz = traj.wall_torque[:, 0] - bg
+    eta = traj.viscosity
+    jhp = jeffery.period(jeffery.harris_pitman(a_r))
+
+    def extremum_angle(q: np.ndarray) -> float:
+        i = int(np.argmax(np.abs(q[sel])))
+        return float(np.degrees(th[sel][i]))
+
+    return {
+        "a_r": a_r, "L2l": L2l, "L2l_actual": yc / (2.0 * a_r), "yc0": yc,
+        "dt_gamma": dt_gamma, "spacing": spacing,
+        "T": T * g, "T_cell": T * g_cell, "T_over_jhp": T * g / jhp,
+        "T_over_unbounded": T * g_cell / Tu, "gamma_cell_ratio": fit["gamma_ratio"],
+        "amplitude": float(y[sel].max() - y[sel].min()),
+        "y_drift_per_period": float(y[sel][-1] - y[sel][0]),
+        "x_advance_per_period": float(x[sel][-1] - x[sel][0]),
+        "fy_max": float(fy[sel][np.argmax(np.abs(fy[sel]))]), "fy_angle": extremum_angle(fy),
+        "tz_max": float(tz[sel][np.argmax(np.abs(tz[sel]))]), "tz_angle": extremum_angle(tz),
+        "eta_mean": float(trapezoid(eta[sel], t[sel]) / (t[sel][-1] - t[sel][0])),
+        "eta_angle": extremum_angle(eta - 1.0),
+        "eta_stresslet_mean": float(trapezoid(traj.viscosity_stresslet[sel], t[sel])
+                                    / (t[sel][-1] - t[sel][0])),
+        "trace": {"t": (t * g).tolist(), "theta": traj.fiber_angle[:, 0].tolist(),
+                  "x": x.tolist(), "y": y.tolist(), "fy": fy.tolist(), "tz": tz.tolist(),
+                  "eta": eta.tolist(), "eta_s": traj.viscosity_stresslet.tolist(),
+                  "period_window": [float(after[0] * g), float((after[0] + T) * g)]},
+    }
+
+
+def _run_one(args: tuple) -> dict[str, Any]:
+    return run_fiber(*args)
+
+
+def run_many(jobs: list[tuple], workers: int) -> list[dict[str, Any]]:
+    """Independent runs on ``workers`` processes (both cores), in the order of ``jobs``."""
+    if workers <= 1 or len(jobs) == 1:
+        return [run_fiber(*j) for j in jobs]
+    with ProcessPoolExecutor(max_workers=workers) as ex:
+        return list(ex.map(_run_one, jobs))
+
+
+def _claims(rows: list[dict[str, Any]]) -> list[dict[str, str]]:
+    """The paper's claims, point by point, against these runs."""
+    out = []
+
+    def add(claim: str, found: str, agree: bool | None) -> None:
+        out.append({"paper": claim, "found": found,
+                    "agree": {True: "yes", False: "no", None: "n/a"}[agree]})
+
+    by = {(r["a_r"], r["L2l"]): r for r in rows}
+    for a in sorted({r["a_r"] for r in rows}):
+        near = [by[(a, p)] for p in POSITIONS if (a, p) in by and p < 1.0]
+        far = [by[(a, p)] for p in POSITIONS if (a, p) in by and p >= 2.5]
+        if near and far:
+            tn = max(r["T_over_unbounded"] for r in near)
+            tf = far[0]["T_over_unbounded"]
+            add(f"a_r={a}: the period rises above Jeffery for L/2l < 1 and approaches it by "
+                "L/2l ≈ 2.5 (Fig 4)",
+                f"T·γ̇_cell/T_unbounded: {tn:.3f} (L/2l < 1) vs {tf:.3f} (L/2l = "
+                f"{far[0]['L2l']:g})", tn > tf and abs(tf - 1.0) < 0.05)
+        if near:
+            r = near[0]
+            add(f"a_r={a}: the centroid pole-vaults near the wall (Fig 5)",
+                f"y amplitude {r['amplitude']:.3f}a at L/2l = {r['L2l']:g}"
+                + (f" vs {far[0]['amplitude']:.3f}a far" if far else ""),
+                r["amplitude"] > (far[0]["amplitude"] if far else 0.0))
+            add(f"a_r={a}: F_y extremal near θ ≈ 60° (Fig 6)",
+                f"|F_y| largest at θ = {r['fy_angle']:.0f}° (L/2l = {r['L2l']:g})",
+                abs(r["fy_angle"] - 60.0) < 15.0)
+            add(f"a_r={a}: T_z extremal near 45° (Fig 7)",
+                f"|T_z| largest at θ = {r['tz_angle']:.0f}°", abs(r["tz_angle"] - 45.0) < 15.0)
+            add(f"a_r={a}: viscosity extremal near 45° (Fig 8a)",
+                f"|η_r − 1| largest at θ = {r['eta_angle']:.0f}°",
+                abs(r["eta_angle"] - 45.0) < 15.0)
+    ars = sorted({r["a_r"] for r in rows})
+    if len(ars) > 1:
+        p = 0.75
+        fy = [(a, abs(by[(a, p)]["fy_max"])) for a in ars if (a, p) in by]
+        if len(fy) > 1:
+            inc = all(fy[i][1] < fy[i + 1][1] for i in range(len(fy) - 1))
+            add("larger a_r gives larger F_y at the same L/2l (Fig 6)",
+                ", ".join(f"a_r={a}: {v:.3g}" for a, v in fy) + " (L/2l = 0.75)", inc)
+    return out
+
+
+@register(
+    "wall_study",
+    suite="quick",
+    solver="sd wall cell (H = 40, default Lz and fluid layer), one lubricated fiber, RK4",
+    reference="Jeffery + Harris-Pitman (paper eq 11); unbounded SD at the cell's measured "
+    "shear rate; the paper's claims (Figs 3-8a)",
+    description="Single fiber near the wall: period, pole vaulting, wall lift and torque, "
+    "viscosity against θ.",
+)
+def wall_study(ctx: RunContext) -> CaseResult:
+    """Quick: a_r = 4 at L/2l = 0.75 and far (mid-gap), one period after the first half
+    turn; full: a_r = 2, 4, 6, 8 at all positions, two periods (the issue's)."""
+    full = ctx.suite == "full"
+    ars = (2, 4, 6, 8) if full else (4,)
+    pos = POSITIONS if full else (0.75, 5.0)
+    periods = 2.0 if full else 1.0
+    jobs = [(a, p, 0.1, 2.0, periods) for a in ars for p in pos]
+    workers = min(2, os.cpu_count() or 1)
+    ctx.progress(f"{len(jobs)} runs on {workers} worker(s)")
+    rows = run_many(jobs, workers)
+    metrics = []
+    for r in rows:
+        tag = f"a_r={r['a_r']} L/2l={r['L2l']:g}"
+        metrics += [
+            Metric(f"{tag}: T/T_JHP", r["T_over_jhp"], 1.0, None,
+                   reason="information: against Jeffery + Harris-Pitman at the nominal 2U/H "
+                   "(the bumpy wall slips; see T·γ̇_cell)"),
+            Metric(f"{tag}: T·γ̇_cell/T_unbounded", r["T_over_unbounded"], 1.0,
+                   0.02 if r["L2l"] >= 5.0 else None,
+                   reason="far from the walls (L/2l = 5, 20a from the far wall) the fiber "
+                   "turns as in unbounded shear at the cell's shear rate: 2 % allows the "
+                   "measured wall effect at H = 40 (wall_fiber_far: ≤ 1 %) and the shear "
+                   "rate's variation across the fiber" if r["L2l"] >= 5.0 else
+                   "information: the wall effect (paper Fig 4)"),
+            Metric(f"{tag}: pole-vault amplitude [a]", r["amplitude"], 0.0, None,
+                   absolute=True, reason="information (paper Fig 5)"),
+            Metric(f"{tag}: θ of max |F_y| [deg]", r["fy_angle"], 60.0, None, absolute=True,
+                   reason="information: the paper reports ≈ 60° (Fig 6)"),
+            Metric(f"{tag}: θ of max |T_z| [deg]", r["tz_angle"], 45.0, None, absolute=True,
+                   reason="information: the paper reports 45° (Fig 7)"),
+            Metric(f"{tag}: period-mean η_r", r["eta_mean"], 1.0, None,
+                   reason="information (paper Fig 8a); stresslet estimate "
+                   f"{r['eta_stresslet_mean']:.5f}"),
+        ]
+    claims = _claims(rows)
+    return CaseResult(
+        metrics=metrics,
+        params={"gap": GAP, "a_r": list(ars), "positions": list(pos), "dt_gamma": 0.1,
+                "periods": periods, "far": "L/2l = 5 is capped at mid-gap (L = H/2)"},
+        data={"runs": rows, "claims": claims},
+    )
+
+
+@register(
+    "wall_study_convergence",
+    suite="full",
+    solver="sd wall cell, a_r = 4 at L/2l = 0.75 (as wall_study)",
+    reference="the same run at the finest Δt / the paper's touching wall spheres",
+    description="Period, pole-vault amplitude and F_y extremum against Δt and the "
+    "wall-sphere spacing.",
+)
+def wall_study_convergence(ctx: RunContext) -> CaseResult:
+    """Δt γ̇ = 0.2, 0.1, 0.05 (spacing 2) and spacing 2, 2.5, 4 (Δt γ̇ = 0.1)."""
+    dts = (0.2, 0.1, 0.05)
+    spacings = (4.0, 2.5, 2.0)
+    jobs = [(4, 0.75, dt, 2.0, 2.0) for dt in dts] + [(4, 0.75, 0.1, sp, 2.0)
+                                                      for sp in spacings[:2]]
+    rows = run_many(jobs, min(2, os.cpu_count() or 1))
+    by_dt = rows[:3]
+    by_sp = rows[3:] + [rows[1]]
+    metrics = []
+    for q in ("T", "amplitude", "fy_max"):
+        v = [r[q] for r in by_dt]
+        d1, d2 = abs(v[0] - v[1]), abs(v[1] - v[2])
+        order = math.log(d1 / d2) / math.log(2.0) if d1 > 0 and d2 > 0 else float("nan")
+        metrics.append(Metric(f"Δt: {q} at Δtγ̇ = 0.1 vs 0.05", v[1], v[2], None,
+                              reason=f"information: observed order {order:.2f}"))
+        s = [r[q] for r in by_sp]
+        metrics.append(Metric(f"spacing: {q} at 2.5 vs 2", s[1], s[2], None,
+                              reason=f"information: spacing 4: {s[0]:.5g}"))
+    return CaseResult(metrics=metrics, params={"dt_gamma": list(dts), "spacing": list(spacings)},
+                      data={"by_dt": [{k: r[k] for k in ("T", "amplitude", "fy_max", "fy_angle")}
+                                      for r in by_dt],
+                            "by_spacing": [{k: r[k] for k in ("T", "amplitude", "fy_max",
+                                                              "fy_angle")} for r in by_sp]})
