@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg as sla
@@ -162,16 +163,26 @@ def wall_background(M: np.ndarray, w: np.ndarray, n: int, n_mobile: int) -> Wall
     return WallBackground(cf, W, u)
 
 
+class WallTerms(NamedTuple):
+    """The exact sphere–plane terms of :func:`wall_terms`."""
+
+    loc: np.ndarray  #: (m, 22) active rows, as lubrication_terms
+    blocks: np.ndarray  #: (m, 22, 22), w(δ)(R_ex − R_ss) on (U_x, U_y, Ω_z)
+    f: np.ndarray  #: (na,) constant force vector w(δ)[−R_ex v_c − R_ex,E e_c + R_ss u_bg]
+    sphere: np.ndarray  #: (m,) index of each near sphere
+    wall: np.ndarray  #: (m,) its wall: 0 lower, 1 upper
+
+
 def wall_terms(
     system: System, x: np.ndarray, n_mobile: int, M: np.ndarray, bg: WallBackground
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> WallTerms:
     """Exact sphere–plane corrections of the mobile spheres near a wall (:mod:`sd.walls`).
 
     ``x`` all spheres (mobile first, then the wall rows), ``M`` the active far-field
     mobility, ``bg`` the wall background (:func:`wall_background`).
-    Returns (loc, blocks, f) as :func:`lubrication_terms`: one 22 × 22 "pair" per near
-    sphere holding w(δ)(R_ex − R_ss) on its (U_x, U_y, Ω_z) rows, and the constant force
-    vector w(δ)[−R_ex v_c − R_ex,E e_c + R_ss u_bg].
+    Returns :class:`WallTerms`: one 22 × 22 "pair" per near sphere holding
+    w(δ)(R_ex − R_ss) on its (U_x, U_y, Ω_z) rows, the constant force vector, and which
+    sphere and wall each term belongs to.
     """
     from sd.walls import plane_resistance, taper
 
@@ -185,7 +196,9 @@ def wall_terms(
     wt = taper(delta)
     near = np.flatnonzero(wt > 0.0)
     if near.size == 0:
-        return np.zeros((0, 22), dtype=np.int64), np.zeros((0, 22, 22)), np.zeros(na)
+        none = np.zeros(0, dtype=np.int64)
+        return WallTerms(np.zeros((0, 22), dtype=np.int64), np.zeros((0, 22, 22)),
+                         np.zeros(na), none, none)
     Rs = sphere_rows(n, near)  # (m, 6)
     M_iW = M[Rs.ravel()][:, bg.W]  # (6m, nW)
     Z = sla.cho_solve(bg.factor, M_iW.T, check_finite=False)  # M_WW⁻¹ M_Wi
@@ -205,7 +218,7 @@ def wall_terms(
         v_c = np.array([walls.couette(y[i]), 0.0, -0.5 * walls.shear_rate])
         blocks[k][sel[0], sel[1]] = wt[i] * (kk_ex[k] - R_ss[:3, :3])
         f[r6[:3]] += wt[i] * (-kk_ex[k] @ v_c - ke_ex[k] * e3 + (R_ss @ bg.u[r6])[:3])
-    return loc, blocks, f
+    return WallTerms(loc, blocks, f, near, upper[near].astype(np.int64))
 
 
 def _schur_route(
@@ -372,6 +385,7 @@ def _solve_at(
         F_ext[:, 0:2] = loads[:, 0:2]
         F_ext[:, 5] = loads[:, 2]
         F_ext = F_ext.ravel()
+    near_terms = None
     if lubrication:
         loc, blocks = lubrication_terms(system, x, n_m)
         f_c = np.zeros(na)
@@ -381,9 +395,10 @@ def _solve_at(
             bg = wall_background(M, w, n, n_m)
             if len(loc):
                 f_c -= _lubrication_sparse(loc, blocks, na) @ bg.u
-            wl, wb, wf = wall_terms(system, x, n_m, M, bg)
-            loc, blocks = np.vstack([loc.reshape(-1, 22), wl]), np.concatenate([blocks, wb])
-            f_c += wf
+            near_terms = wall_terms(system, x, n_m, M, bg)
+            loc = np.vstack([loc.reshape(-1, 22), near_terms.loc])
+            blocks = np.concatenate([blocks, near_terms.blocks])
+            f_c += near_terms.f
     else:
         loc, blocks, f_c = np.zeros((0, 22)), None, np.zeros(na)
     if route == "auto":
@@ -435,6 +450,12 @@ def _solve_at(
     if walls is not None:
         # hydrodynamic force/torque ON each wall = minus what the wall exerts on the fluid
         on_wall = -np.asarray(S_wall.T @ f[:nk]).reshape(2, 3)
+        if near_terms is not None:
+            # the exact sphere–plane terms exchange momentum with the plane, not with the
+            # wall spheres: the force/torque Δf a near sphere exerts on the fluid through
+            # them is passed on to its wall (moment about the wall's reference point)
+            v = np.asarray(P @ q).ravel() + w
+            on_wall += _near_wall_reaction(near_terms, v, x, centers[nb:])
         state.wall_force = on_wall[:, :2].copy()
         state.wall_torque = on_wall[:, 2].copy()
         state.wall_positions = xw
@@ -446,6 +467,23 @@ def _solve_at(
         state.viscosity_stresslet = 1.0 + s_xy / (
             walls.gap * walls.area * walls.shear_rate)
     return state
+
+
+def _near_wall_reaction(terms: WallTerms, v: np.ndarray, x: np.ndarray,
+                        wall_ref: np.ndarray) -> np.ndarray:
+    """(2, 3) force (F_x, F_y) and torque T_z on each wall from the exact sphere–plane
+    terms: each near sphere's Δf = blocks·v + f (exerted on the fluid), applied at its
+    centre, moment about the wall's reference point ``wall_ref`` (2, 2)."""
+    out = np.zeros((2, 3))
+    sel = np.ix_([0, 1, 8], [0, 1, 8])
+    for k in range(len(terms.loc)):
+        r3 = terms.loc[k, [0, 1, 8]]
+        df = terms.blocks[k][sel[0], sel[1]] @ v[r3] + terms.f[r3]
+        wi = terms.wall[k]
+        d = x[terms.sphere[k], :2] - wall_ref[wi]
+        out[wi, :2] += df[:2]
+        out[wi, 2] += d[0] * df[1] - d[1] * df[0] + df[2]
+    return out
 
 
 def wall_shear_stress(walls: Walls, wall_force: np.ndarray) -> float:

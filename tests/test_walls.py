@@ -202,9 +202,9 @@ def test_grand_resistance_with_walls_is_spd(rng: np.random.Generator) -> None:
             add_pair_blocks(R, loc, blocks)
         w = np.zeros(M.shape[0])  # the correction's matrix part does not depend on w
         bg = wall_background(M, w, x.shape[0], len(spheres))
-        wl, wb, _ = wall_terms(system, x, len(spheres), M, bg)
-        assert len(wl) == 6  # every sphere is within the wall cut-off
-        add_pair_blocks(R, wl, wb)
+        terms = wall_terms(system, x, len(spheres), M, bg)
+        assert len(terms.loc) == 6  # every sphere is within the wall cut-off
+        add_pair_blocks(R, terms.loc, terms.blocks)
         assert np.abs(R - R.T).max() < 1e-9 * np.abs(R).max()
         assert np.linalg.eigvalsh(0.5 * (R + R.T)).min() > 0.0
 
@@ -242,3 +242,16 @@ def test_small_cells_are_accepted() -> None:
     rel_lub = lub.sphere_velocity[1] - lub.sphere_velocity[0]
     rel_far = far.sphere_velocity[1] - far.sphere_velocity[0]
     assert np.abs(rel_lub - rel_far).max() > 1e-6
+
+
+def test_force_on_a_sphere_at_the_wall_reaches_the_wall() -> None:
+    """A sphere pushed toward the lower wall at gap 0.01 squeezes the film between them:
+    the push is carried to that wall (lubrication), ΔF_y(lower) → F as δ → 0 (the far
+    field's share is small; 0.99 measured).  This fails if the sphere–plane terms'
+    momentum is not passed to the wall (the wall spheres alone then feel 0.015 of it):
+    tolerance 3 % for the finite-gap far-field share."""
+    d = 0.01
+    free = sd.solve(sd.System(spheres=[sd.Sphere((41.0, 1 + d))], walls=W))
+    push = sd.solve(sd.System(spheres=[sd.Sphere((41.0, 1 + d), force=(0.0, -10.0))], walls=W))
+    assert (push.wall_force[0, 1] - free.wall_force[0, 1]) / -10.0 == pytest.approx(1.0, abs=0.03)
+    assert abs(push.wall_force[1, 1] - free.wall_force[1, 1]) < 1e-3

@@ -19,6 +19,7 @@ Time is in units of the nominal 1/γ̇ = H/(2U) unless a ratio says otherwise.
 from __future__ import annotations
 
 import math
+import multiprocessing
 import os
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any
@@ -99,11 +100,26 @@ def _run_one(args: tuple) -> dict[str, Any]:
 
 
 def run_many(jobs: list[tuple], workers: int) -> list[dict[str, Any]]:
-    """Independent runs on ``workers`` processes (both cores), in the order of ``jobs``."""
+    """Independent runs on ``workers`` processes (both cores), in the order of ``jobs``.
+
+    Workers are spawned (not forked: numba's and BLAS's thread pools are not fork-safe)
+    with one numba/BLAS thread each, so two runs share the two cores without contention.
+    """
     if workers <= 1 or len(jobs) == 1:
         return [run_fiber(*j) for j in jobs]
-    with ProcessPoolExecutor(max_workers=workers) as ex:
-        return list(ex.map(_run_one, jobs))
+    keys = ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS")
+    saved = {k: os.environ.get(k) for k in keys}
+    os.environ.update({k: "1" for k in keys})
+    try:
+        ctx = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as ex:
+            return list(ex.map(_run_one, jobs))
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
 
 def _claims(rows: list[dict[str, Any]]) -> list[dict[str, str]]:
