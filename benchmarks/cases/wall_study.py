@@ -70,9 +70,11 @@ def run_fiber(a_r: int, L2l: float, dt_gamma: float = 0.1, spacing: float = 2.0,
     eta = traj.viscosity
     jhp = jeffery.period(jeffery.harris_pitman(a_r))
 
-    def extremum_angle(q: np.ndarray) -> float:
-        i = int(np.argmax(np.abs(q[sel])))
+    def angle_of(i: int) -> float:
         return float(np.degrees(th[sel][i]))
+
+    def extremum_angle(q: np.ndarray) -> float:
+        return angle_of(int(np.argmax(np.abs(q[sel]))))
 
     return {
         "a_r": a_r, "L2l": L2l, "L2l_actual": yc / (2.0 * a_r), "yc0": yc,
@@ -82,10 +84,14 @@ def run_fiber(a_r: int, L2l: float, dt_gamma: float = 0.1, spacing: float = 2.0,
         "amplitude": float(y[sel].max() - y[sel].min()),
         "y_drift_per_period": float(y[sel][-1] - y[sel][0]),
         "x_advance_per_period": float(x[sel][-1] - x[sel][0]),
-        "fy_max": float(fy[sel][np.argmax(np.abs(fy[sel]))]), "fy_angle": extremum_angle(fy),
+        "fy_max": float(fy[sel].max()), "fy_angle": angle_of(int(np.argmax(fy[sel]))),
+        "fy_min": float(fy[sel].min()), "fy_min_angle": angle_of(int(np.argmin(fy[sel]))),
+        "fy_at_0_90": [float(np.interp(a, np.degrees(th[sel])[np.argsort(th[sel])],
+                                       fy[sel][np.argsort(th[sel])])) for a in (0.0, 90.0)],
         "tz_max": float(tz[sel][np.argmax(np.abs(tz[sel]))]), "tz_angle": extremum_angle(tz),
         "eta_mean": float(trapezoid(eta[sel], t[sel]) / (t[sel][-1] - t[sel][0])),
-        "eta_angle": extremum_angle(eta - 1.0),
+        "eta_angle": angle_of(int(np.argmax(eta[sel]))),
+        "eta_min_angle": angle_of(int(np.argmin(eta[sel]))),
         "eta_stresslet_mean": float(trapezoid(traj.viscosity_stresslet[sel], t[sel])
                                     / (t[sel][-1] - t[sel][0])),
         "trace": {"t": (t * g).tolist(), "theta": traj.fiber_angle[:, 0].tolist(),
@@ -147,14 +153,18 @@ def _claims(rows: list[dict[str, Any]]) -> list[dict[str, str]]:
                 f"y amplitude {r['amplitude']:.3f}a at L/2l = {r['L2l']:g}"
                 + (f" vs {far[0]['amplitude']:.3f}a far" if far else ""),
                 r["amplitude"] > (far[0]["amplitude"] if far else 0.0))
-            add(f"a_r={a}: F_y extremal near θ ≈ 60° (Fig 6)",
-                f"|F_y| largest at θ = {r['fy_angle']:.0f}° (L/2l = {r['L2l']:g})",
-                abs(r["fy_angle"] - 60.0) < 15.0)
+            f0, f90 = r["fy_at_0_90"]
+            add(f"a_r={a}: F_y least at θ = 0° and 90°, largest near θ ≈ 60° (Fig 6)",
+                f"max F_y = {r['fy_max']:.3g} at θ = {r['fy_angle']:.0f}°, min "
+                f"{r['fy_min']:.3g} at {r['fy_min_angle']:.0f}°; F_y(0°) = {f0:.2g}, "
+                f"F_y(90°) = {f90:.2g} (L/2l = {r['L2l']:g})",
+                abs(r["fy_angle"] - 60.0) < 15.0
+                and max(abs(f0), abs(f90)) < 0.2 * abs(r["fy_max"]))
             add(f"a_r={a}: T_z extremal near 45° (Fig 7)",
                 f"|T_z| largest at θ = {r['tz_angle']:.0f}°", abs(r["tz_angle"] - 45.0) < 15.0)
-            add(f"a_r={a}: viscosity extremal near 45° (Fig 8a)",
-                f"|η_r − 1| largest at θ = {r['eta_angle']:.0f}°",
-                abs(r["eta_angle"] - 45.0) < 15.0)
+            add(f"a_r={a}: viscosity largest near 45°, least at 0° and 90° (Fig 8a)",
+                f"η_r largest at θ = {r['eta_angle']:.0f}°, least at "
+                f"{r['eta_min_angle']:.0f}°", abs(r["eta_angle"] - 45.0) < 15.0)
     ars = sorted({r["a_r"] for r in rows})
     if len(ars) > 1:
         p = 0.75
@@ -202,8 +212,9 @@ def wall_study(ctx: RunContext) -> CaseResult:
                    "information: the wall effect (paper Fig 4)"),
             Metric(f"{tag}: pole-vault amplitude [a]", r["amplitude"], 0.0, None,
                    absolute=True, reason="information (paper Fig 5)"),
-            Metric(f"{tag}: θ of max |F_y| [deg]", r["fy_angle"], 60.0, None, absolute=True,
-                   reason="information: the paper reports ≈ 60° (Fig 6)"),
+            Metric(f"{tag}: θ of max F_y [deg]", r["fy_angle"], 60.0, None, absolute=True,
+                   reason="information: the paper reports ≈ 60° (Fig 6); the minimum "
+                   f"{r['fy_min']:.3g} sits at {r['fy_min_angle']:.0f}°"),
             Metric(f"{tag}: θ of max |T_z| [deg]", r["tz_angle"], 45.0, None, absolute=True,
                    reason="information: the paper reports 45° (Fig 7)"),
             Metric(f"{tag}: period-mean η_r", r["eta_mean"], 1.0, None,
