@@ -28,6 +28,7 @@ import pytest
 import scipy.linalg as sla
 
 import sd
+from benchmarks.cases.sd_core import unmirrored_resistance
 from reference.pair_tensors import BASIS, EPS, SWAP, independent_pair_matrix
 from sd import lubrication as lub
 from sd import resistance_functions as rf
@@ -229,28 +230,6 @@ def test_far_field_lu_inverse_symmetric_and_equal_to_cholesky(rng, periodic: boo
         assert np.abs(M2[S, U] - M[S, U]).max() < 1e-7 * np.abs(M).max()
 
 
-def _independent_lubricated_R(x: np.ndarray, box: np.ndarray | None, M: np.ndarray,
-                              cutoff: float, floor: float) -> np.ndarray:
-    """LU inverse of M∞ + Σ_pairs [independent builder of (exact − far-field) functions]."""
-    n = len(x)
-    R = _lu_inverse(M)
-    for a in range(n):
-        for b in range(a + 1, n):
-            r = x[b] - x[a]
-            if box is not None:
-                r = r - box * np.round(r / box)
-            s = float(np.linalg.norm(r))
-            if s >= cutoff:
-                continue
-            s = max(s, 2.0 + floor)
-            f = rf.resistance_scalars(s) - lub.far_field_scalars(s)
-            loc = np.r_[3 * a:3 * a + 3, 3 * b:3 * b + 3, 3 * n + 3 * a:3 * n + 3 * a + 3,
-                        3 * n + 3 * b:3 * n + 3 * b + 3, 6 * n + 5 * a:6 * n + 5 * a + 5,
-                        6 * n + 5 * b:6 * n + 5 * b + 5]
-            R[np.ix_(loc, loc)] += independent_pair_matrix(r, f)
-    return R
-
-
 @pytest.mark.parametrize("periodic", [False, True])
 def test_lubricated_resistance_without_mirroring(rng, periodic: bool) -> None:
     """R = LU⁻¹(M∞) + Σ unmirrored (R2B − R2B∞) is symmetric and positive definite, and
@@ -277,9 +256,7 @@ def test_lubricated_resistance_without_mirroring(rng, periodic: bool) -> None:
     n = len(x)
     assert np.array_equal(sd.rigid.active_index(n, False), np.arange(11 * n))
     bl = None if box is None else np.asarray(box.lengths, dtype=float)
-    M = ewald_mobility(x, bl) if periodic else grand_mobility(x)
-    R_in = _independent_lubricated_R(x, bl, M, system.lubrication_cutoff,
-                                     system.lubrication_floor)
+    R_in = unmirrored_resistance(x, bl, system.lubrication_cutoff, system.lubrication_floor)
     assert _rel_asym(R_in) < 1e-11
     sla.cholesky(0.5 * (R_in + R_in.T))  # positive definite (raises otherwise)
     R_sd = grand_resistance(system, x, lubrication=True)

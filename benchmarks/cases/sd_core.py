@@ -230,7 +230,7 @@ def performance(ctx: RunContext) -> CaseResult:
 # (F←W, F←E, T←E) included, from its own Kim & Karrila / Jeffrey–Onishi formula
 # (reference.pair_tensors, also used by tests/test_reciprocity.py).
 
-def _unmirrored_resistance(x: np.ndarray, box: np.ndarray | None, cutoff: float,
+def unmirrored_resistance(x: np.ndarray, box: np.ndarray | None, cutoff: float,
                            floor: float) -> np.ndarray:
     """LU inverse of M∞ (not Cholesky) + Σ_pairs unmirrored (R2B − R2B∞), 11N layout."""
     import scipy.linalg as sla
@@ -291,7 +291,7 @@ def resistance_spd(ctx: RunContext) -> CaseResult:
             x = system.sphere_positions()
             box = np.asarray(system.box.lengths, dtype=float) if periodic else None
             R = grand_resistance(system, x, lubrication=True)
-            Ru = _unmirrored_resistance(x, box, system.lubrication_cutoff,
+            Ru = unmirrored_resistance(x, box, system.lubrication_cutoff,
                                         system.lubrication_floor)
             scale = float(np.abs(Ru).max())
             worst_sym = max(worst_sym, float(np.abs(Ru - Ru.T).max()) / scale)
