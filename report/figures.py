@@ -45,6 +45,17 @@ def section_text_for(case_name: str) -> Callable[[TextFn], TextFn]:
     return deco
 
 
+def save_figure(fig: Any, outdir: Path, name: str, dpi: int = 110) -> str:
+    """Lay out, write ``outdir/name`` as PNG and close a matplotlib figure; returns ``name``."""
+    import matplotlib.pyplot as plt
+
+    outdir.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(outdir / name, dpi=dpi)
+    plt.close(fig)
+    return name
+
+
 def load_figures() -> dict[str, list[FigureFn]]:
     """Import every figure module and return the registry."""
     from report import plots  # noqa: F401

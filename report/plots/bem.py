@@ -16,15 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from report.figures import figure_for, section_text_for  # noqa: E402
-
-
-def _save(fig, outdir: Path, name: str) -> str:  # noqa: ANN001
-    outdir.mkdir(parents=True, exist_ok=True)
-    fig.tight_layout()
-    fig.savefig(outdir / name, dpi=120)
-    plt.close(fig)
-    return name
+from report.figures import figure_for, save_figure, section_text_for  # noqa: E402
 
 
 @figure_for("bem_sphere")
@@ -43,7 +35,7 @@ def sphere_convergence(case: dict[str, Any], outdir: Path) -> list[tuple[str, st
     ax.set_ylabel("|relative error|")
     ax.legend(fontsize=7)
     ax.set_title("BEM sphere: mesh convergence")
-    return [(_save(fig, outdir, "bem_sphere_convergence.png"),
+    return [(save_figure(fig, outdir, "bem_sphere_convergence.png"),
              "Relative error of the BEM sphere (drag, torque, free spin, stresslet) against "
              "the number of unknowns: O(h⁴).")]
 
@@ -81,7 +73,7 @@ def sd_vs_bem(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
         ax.set_ylabel(f"SD error in {title} vs BEM (%)")
         ax.legend(fontsize=6, ncol=2)
         ax.set_title(f"SD against BEM: {title}")
-        out.append((_save(fig, outdir, fname),
+        out.append((save_figure(fig, outdir, fname),
                     f"Signed relative error of SD in {title} against the extrapolated BEM "
                     "reference for straight rigid chains in unbounded shear, against the gap; "
                     "solid: with lubrication, dashed: far-field FTS only."))

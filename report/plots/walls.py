@@ -9,14 +9,7 @@ from typing import Any
 import matplotlib.pyplot as plt
 import numpy as np
 
-from report.figures import figure_for, section_text_for
-
-
-def _save(fig: plt.Figure, outdir: Path, name: str) -> str:
-    fig.tight_layout()
-    fig.savefig(outdir / name, dpi=110)
-    plt.close(fig)
-    return name
+from report.figures import figure_for, save_figure, section_text_for
 
 
 @figure_for("wall_cell_z")
@@ -47,7 +40,12 @@ def z_model(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     axes[1].set_ylabel(r"$T\dot\gamma_{loc}/T_{unbounded}$")
     axes[1].legend(fontsize=8)
     axes[1].set_title("mid-gap fiber: z-images")
-    return [(_save(fig, outdir, "wall_cell_z.png"),
+    depths = sorted({r["depth"] for r in scan})
+    for ax in axes:
+        ax.set_xticks(depths)
+        ax.set_xticks([], minor=True)
+        ax.set_xticklabels([f"{v:g}" for v in depths])
+    return [(save_figure(fig, outdir, "wall_cell_z.png"),
              "Left: effective shear rate of the particle-free cell (probe spheres, straight-line "
              "fit over 8 ≤ y ≤ 32) against Lz and the fluid-layer thickness. Right: period of a "
              "mid-gap fiber times the measured local shear rate, over the unbounded SD period "
@@ -93,7 +91,7 @@ def empty_profile(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     ax.set_xlabel("$u_x/U$")
     ax.set_ylabel("y/a")
     ax.legend(fontsize=8)
-    return [(_save(fig, outdir, "wall_cell_empty.png"),
+    return [(save_figure(fig, outdir, "wall_cell_empty.png"),
              "Velocity of a force- and torque-free probe sphere across the particle-free cell "
              "(default Lz, fluid layer) against the Couette flow of two plane walls.")]
 
@@ -113,7 +111,7 @@ def free_sphere(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
         ax.set_xlabel(r"gap $\delta/a = h/a - 1$")
         ax.set_ylabel(lab)
     axes[0].legend(fontsize=7)
-    return [(_save(fig, outdir, "free_sphere_wall.png"),
+    return [(save_figure(fig, outdir, "free_sphere_wall.png"),
              "Free sphere near the lower wall in the Couette flow (velocity relative to the "
              "wall over the nominal shear 2U/H times h). Inside δ = 2 the exact sphere–plane "
              "correction makes a lone sphere see a plane wall; it is tapered off in the grey "
@@ -133,7 +131,7 @@ def fiber_far(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     ax.set_xlabel("gap H/a")
     ax.set_ylabel(r"$T\dot\gamma_{loc}/T_{unbounded}$")
     ax.legend(fontsize=8)
-    return [(_save(fig, outdir, "wall_fiber_far.png"),
+    return [(save_figure(fig, outdir, "wall_fiber_far.png"),
              "Fiber at mid-gap: period times the local shear rate over the unbounded SD period, "
              "H = 40, 80, 160 (grey: ±1 %).")]
 
@@ -152,7 +150,7 @@ def convergence(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
             ax.set_xscale("log")
     axes[0][0].set_ylabel(r"$T\dot\gamma$")
     axes[0][0].legend(fontsize=7)
-    return [(_save(fig, outdir, "wall_convergence.png"),
+    return [(save_figure(fig, outdir, "wall_convergence.png"),
              "Rotation period of an a_r = 4 fiber near the wall against each cell parameter.")]
 
 
@@ -172,7 +170,7 @@ def wall_study_figures(case: dict[str, Any], outdir: Path) -> list[tuple[str, st
         ax.set_xlabel(r"$\dot\gamma t$ (nominal $2U/H$)")
     axes[0][0].set_ylabel(r"$\theta$ (rad)")
     axes[0][0].legend(fontsize=7)
-    out.append((_save(fig, outdir, "wall_study_theta.png"),
+    out.append((save_figure(fig, outdir, "wall_study_theta.png"),
                 "Fig 3 analogue: θ(t) of a fiber started upright at several L/2l (H = 40)."))
     # Fig 4: period against L/2l
     fig, axes = plt.subplots(1, 2, figsize=(9.0, 3.4))
@@ -187,7 +185,7 @@ def wall_study_figures(case: dict[str, Any], outdir: Path) -> list[tuple[str, st
         ax.axhline(1.0, color="k", lw=0.5)
         ax.set_xlabel("L/2l")
         ax.legend(fontsize=7)
-    out.append((_save(fig, outdir, "wall_study_period.png"),
+    out.append((save_figure(fig, outdir, "wall_study_period.png"),
                 "Fig 4 analogue: rotation period against the centroid distance L/2l, against "
                 "Jeffery + Harris–Pitman at the nominal shear rate (left) and against the "
                 "unbounded SD fiber at the cell's measured shear rate (right)."))
@@ -201,7 +199,7 @@ def wall_study_figures(case: dict[str, Any], outdir: Path) -> list[tuple[str, st
         ax.set_xlabel(r"$\dot\gamma t$")
     axes[0][0].set_ylabel("$y_c/2l$")
     axes[0][0].legend(fontsize=7)
-    out.append((_save(fig, outdir, "wall_study_centroid.png"),
+    out.append((save_figure(fig, outdir, "wall_study_centroid.png"),
                 "Fig 5 analogue: centroid height y_c(t) (continuous through the periodic x "
                 "boundary; no jumps)."))
     # Figs 6, 7, 8a: against θ over the period window
@@ -223,7 +221,7 @@ def wall_study_figures(case: dict[str, Any], outdir: Path) -> list[tuple[str, st
         ax.set_xlabel(r"$\theta$ (deg)")
         ax.set_ylabel(lab)
     axes[0].legend(fontsize=6)
-    out.append((_save(fig, outdir, "wall_study_wall_forces.png"),
+    out.append((save_figure(fig, outdir, "wall_study_wall_forces.png"),
                 "Figs 6, 7, 8a analogues: lift and torque on the lower wall and the relative "
                 "viscosity against the fiber angle over one period."))
     return out
