@@ -403,7 +403,22 @@ def _solve_at(
         loc, blocks, f_c = np.zeros((0, 22)), None, np.zeros(na)
     if route == "auto":
         route = "factor" if 3 * (k + 1) < na else "schur"
-    if route == "schur":
+    if route == "schur" and walls is not None:
+        # the walls' kinematic rows are prescribed: eliminate them with the strain rows,
+        # so the Schur complement is taken on the mobile spheres' rows only (~10 % fewer
+        # flops at 300 spheres + 80 wall spheres)
+        i = np.arange(n_m)
+        keep = np.concatenate([2 * i, 2 * i + 1, 2 * n + i])
+        rest = np.setdiff1d(np.arange(na), keep, assume_unique=True)
+        perm = np.concatenate([keep, rest])
+        inv = np.empty_like(perm)
+        inv[perm] = np.arange(na)
+        loc_p = np.where(loc >= 0, inv[np.maximum(loc, 0)], -1) if len(loc) else loc
+        q, f_p = _schur_route(M[np.ix_(perm, perm)], keep.size, P[perm], w[perm], F_ext,
+                              loc_p, blocks, f_c[perm])
+        f = np.empty(na)
+        f[perm] = f_p
+    elif route == "schur":
         q, f = _schur_route(M, nk, P, w, F_ext, loc, blocks, f_c)
     else:
         if route == "factor":

@@ -255,3 +255,28 @@ def test_force_on_a_sphere_at_the_wall_reaches_the_wall() -> None:
     push = sd.solve(sd.System(spheres=[sd.Sphere((41.0, 1 + d), force=(0.0, -10.0))], walls=W))
     assert (push.wall_force[0, 1] - free.wall_force[0, 1]) / -10.0 == pytest.approx(1.0, abs=0.03)
     assert abs(push.wall_force[1, 1] - free.wall_force[1, 1]) < 1e-3
+
+
+def test_dense_routes_agree_in_the_wall_cell(rng: np.random.Generator) -> None:
+    """Linear-algebra consistency (not a validation): the factor, Schur (with the walls'
+    prescribed rows eliminated) and inverse routes give the same velocities, wall forces
+    and stresslets for spheres and a fiber near both walls.  Round-off of the near-contact
+    entries (~1e6 at the gap floor of the fiber) sets 1e-9 relative."""
+    from sd.solver import solve_configuration
+
+    w = sd.Walls(length=24.0)
+    pts = [np.array([3.0, 1.3]), np.array([15.0, 38.5])]
+    while len(pts) < 10:
+        p = rng.uniform([0.0, 1.05], [24.0, 38.95])
+        if all(math.hypot(d[0] - 24.0 * round(d[0] / 24.0), d[1]) > 2.05
+               for d in (p - q for q in pts)) and abs(p[1] - 20.0) > 4.0:
+            pts.append(p)
+    s = sd.System(spheres=[sd.Sphere(tuple(p)) for p in pts],
+                  fibers=[sd.Fiber(3, (12.0, 20.0), 0.4)], walls=w)
+    c, a = s.body_centers(), s.body_angles()
+    ref = solve_configuration(s, c, a, True, route="factor", t=0.3)
+    for route in ("schur", "inverse"):
+        st = solve_configuration(s, c, a, True, route=route, t=0.3)
+        for name in ("body_velocity", "body_omega", "wall_force", "stresslet"):
+            x, y = getattr(st, name), getattr(ref, name)
+            assert np.abs(x - y).max() <= 1e-9 * max(np.abs(y).max(), 1.0), (route, name)
