@@ -47,7 +47,7 @@ def run_fiber(a_r: int, L2l: float, dt_gamma: float = 0.1, spacing: float = 2.0,
     fit = profile_fit(walls, np.linspace(8.0, GAP - 8.0, 7))
     g_cell = fit["gamma_ratio"] * g
     Tu = unbounded_period(a_r)  # γ̇T in unbounded shear
-    yc = min(L2l * 2.0 * a_r, 0.5 * GAP)  # "far" is at most mid-gap
+    yc = min(L2l * 2.0 * a_r, 0.5 * GAP)  # at most mid-gap (long fibers: several L/2l coincide)
     system = sd.System(fibers=[sd.Fiber(a_r, (0.5 * walls.length, yc), math.pi / 2)],
                        walls=walls)
     # long enough for the first half turn and `periods` periods even if 1.5 times slower
@@ -160,8 +160,12 @@ def _claims(rows: list[dict[str, Any]]) -> list[dict[str, str]]:
                 f"F_y(90°) = {f90:.2g} (L/2l = {r['L2l']:g})",
                 abs(r["fy_angle"] - 60.0) < 15.0
                 and max(abs(f0), abs(f90)) < 0.2 * abs(r["fy_max"]))
+            # the fore-aft symmetric fiber has mirror extrema at θ and 180° − θ of nearly
+            # equal size: compare the folded angle min(θ, 180° − θ)
+            tz_fold = min(r["tz_angle"], 180.0 - r["tz_angle"])
             add(f"a_r={a}: T_z extremal near 45° (Fig 7)",
-                f"|T_z| largest at θ = {r['tz_angle']:.0f}°", abs(r["tz_angle"] - 45.0) < 15.0)
+                f"|T_z| largest at θ = {r['tz_angle']:.0f}° (folded {tz_fold:.0f}°)",
+                abs(tz_fold - 45.0) < 15.0)
             add(f"a_r={a}: viscosity largest near 45°, least at 0° and 90° (Fig 8a)",
                 f"η_r largest at θ = {r['eta_angle']:.0f}°, least at "
                 f"{r['eta_min_angle']:.0f}°", abs(r["eta_angle"] - 45.0) < 15.0)
@@ -262,3 +266,61 @@ def wall_study_convergence(ctx: RunContext) -> CaseResult:
                                       for r in by_dt],
                             "by_spacing": [{k: r[k] for k in ("T", "amplitude", "fy_max",
                                                               "fy_angle")} for r in by_sp]})
+
+
+@register(
+    "wall_study_fem",
+    suite="full",
+    solver="sd wall cell, a_r = 4 chain held at its centroid height (Ω(θ) quadrature)",
+    reference="reference.fem disc chain a_r = 4 in a 2D channel H = 40 disc radii (long "
+    "channel), same L/2l: the features a 2D body should share with the 3D monolayer",
+    description="Side by side with the 2D FEM: T(L/2l)/T(far) and the angle of the lift "
+    "extremum.",
+)
+def wall_study_fem(ctx: RunContext) -> CaseResult:
+    """Fixed-height comparison at L/2l = 0.75 against 2.5 (SD) and the FEM analogue.
+
+    2D is not 3D: magnitudes (the 2D period, the lift) are not comparable; what should
+    carry over is the direction of the wall effect on the period (longer near the wall for
+    a plane wall) and the angle of the lift extremum (a property of the geometry of the
+    near-wall gap), so those are checked; magnitudes are information.
+    """
+    from benchmarks.cases.walls import cell_period
+    from reference.fem import make_body, rotation_period
+
+    a_r, near, far = 4, 0.75, 2.5
+    w = sd.Walls(gap=GAP)
+    sd_T = {q: cell_period(w, a_r, q * 2.0 * a_r) for q in (near, far)}
+    th = np.linspace(0.0, math.pi, 37)[:-1]
+    yc = near * 2.0 * a_r
+    fy_sd = np.array([sd.solve(sd.System(fibers=[sd.Fiber(a_r, (0.5 * w.length, yc), t)],
+                                         walls=w)).wall_force[0, 1] for t in th])
+    body = make_body("disc_chain", a_r)
+    two_l = 2.0 * body.half_length
+    fem = {}
+    for q in (near, far):
+        T, tab = rotation_period("disc_chain", a_r, (0.0, q * two_l), GAP, n_angles=36,
+                                 return_table=True)
+        fem[q] = {"T": T, "theta": tab["theta"], "lift": [f[1] for f in tab["bottom_dist"]]}
+        ctx.progress(f"FEM L/2l = {q}: T = {T:.4g}")
+    ang_sd = float(np.degrees(th[int(np.argmax(fy_sd))]))
+    lift = np.asarray(fem[near]["lift"])
+    # the force ON the bottom wall: the FEM's bottom_dist is the load on the wall boundary
+    ang_fem = float(np.degrees(np.asarray(fem[near]["theta"])[int(np.argmax(lift))]))
+    r_sd = sd_T[near] / sd_T[far]
+    r_fem = fem[near]["T"] / fem[far]["T"]
+    metrics = [
+        Metric("SD T(0.75)/T(2.5) > 1 (1 = yes)", float(r_sd > 1.0), 1.0, 0.0,
+               reason="direction of the wall effect on the period: longer near a wall in the "
+               f"2D FEM ({r_fem:.3f}), in the paper (Fig 4) and for a plane wall; SD: "
+               f"{r_sd:.4f}"),
+        Metric("SD T(0.75)/T(2.5)", r_sd, r_fem, None,
+               reason="information: 2D and 3D magnitudes differ"),
+        Metric("θ of max lift [deg], SD vs FEM", ang_sd, ang_fem, 15.0, absolute=True,
+               reason="the lift extremum is set by the near-wall gap geometry; 15° covers the "
+               "36-angle resolution (5°) and the 2D/3D difference seen in fem_near_wall"),
+    ]
+    return CaseResult(metrics=metrics, params={"a_r": a_r, "near": near, "far": far},
+                      data={"sd_T": {str(k): v for k, v in sd_T.items()},
+                            "fem": {str(k): v for k, v in fem.items()},
+                            "theta": th.tolist(), "fy_sd": fy_sd.tolist()})

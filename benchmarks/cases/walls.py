@@ -421,3 +421,42 @@ def sphere_plane_functions(ctx: RunContext) -> CaseResult:
     return CaseResult(metrics=metrics, params={"delta": delta.tolist()},
                       data={"delta": delta.tolist(), "names": list(names),
                             "sd": mine[:, :7].tolist(), "ref": ref.tolist()})
+
+
+@register(
+    "wall_fiber_bem",
+    suite="full",
+    solver="sd wall cell (bumpy walls, exact sphere-plane correction), chain of 4 at spacing "
+    "2.05 held at its centroid height",
+    reference="reference.bem.chain_in_shear above one no-slip plane (3D boundary integrals, "
+    "mesh-extrapolated)",
+    description="Near-wall angular velocity of a rigid chain: the paper's row walls against "
+    "a true plane wall.",
+)
+def wall_fiber_bem(ctx: RunContext) -> CaseResult:
+    """Ω/γ̇ at θ = 0, π/4, π/2 for L/2l = 0.75 and 2.5, SD cell (nominal and local γ̇) vs BEM."""
+    from reference.bem import chain_in_shear
+
+    n, sp = 4, 2.05
+    two_l = (n - 1) * sp + 2.0
+    w = sd.Walls()
+    g = w.shear_rate
+    g_loc = local_shear(w, 0.5 * w.gap)
+    metrics, rows = [], []
+    for L2l in (0.75, 2.5):
+        yc = L2l * two_l
+        for th in (0.0, math.pi / 4, math.pi / 2):
+            st = sd.solve(sd.System(fibers=[sd.Fiber(n, (0.5 * w.length, yc), th, spacing=sp)],
+                                    walls=w))
+            om_sd = float(st.fiber_omega[0]) / g
+            v_sd = float(st.fiber_velocity[0, 1]) / g
+            _, v_bem, om_bem = chain_in_shear(n, sp, th, height=yc)
+            rows.append({"L2l": L2l, "theta": th, "omega_sd": om_sd, "omega_bem": om_bem,
+                         "omega_sd_local": om_sd * g / g_loc, "v_sd": v_sd, "v_bem": v_bem})
+            metrics.append(Metric(
+                f"Ω/γ̇ L/2l={L2l} θ={math.degrees(th):.0f}°", om_sd, om_bem, None,
+                reason=f"information: SD row walls (nominal γ̇) vs BEM plane wall; with the "
+                f"cell's local γ̇: {om_sd * g / g_loc:.4f}"))
+            ctx.progress(f"L/2l={L2l} θ={th:.2f}: SD {om_sd:.4f}, BEM {om_bem:.4f}")
+    return CaseResult(metrics=metrics, params={"n": n, "spacing": sp, "gamma_local": g_loc},
+                      data={"rows": rows})

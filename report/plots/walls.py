@@ -231,13 +231,44 @@ def wall_study_figures(case: dict[str, Any], outdir: Path) -> list[tuple[str, st
 def wall_study_claims(case: dict[str, Any]) -> str:
     """The paper's claims, point by point."""
     rows = case["data"]["claims"]
-    lines = ["**The paper's claims against this study.**", "",
-             "| paper says | we find | agree? |", "|---|---|---|"]
+    runs = case["data"]["runs"]
+    lines = ["**Data (one row a run; far positions are capped at mid-gap).**", "",
+             "| a_r | L/2l | T/T_JHP | T·γ̇_cell/T_unb | y amplitude [a] | θ(max F_y) | "
+             "max F_y | θ(max |T_z|) | mean η_r | mean η_r (stresslets) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['a_r']} | {r['L2l_actual']:.3g} | {r['T_over_jhp']:.4f} | "
+              f"{r['T_over_unbounded']:.4f} | {r['amplitude']:.3g} | {r['fy_angle']:.0f}° | "
+              f"{r['fy_max']:.3g} | {r['tz_angle']:.0f}° | {r['eta_mean']:.5f} | "
+              f"{r['eta_stresslet_mean']:.5f} |" for r in runs]
+    lines += ["", "**The paper's claims against this study.**", "",
+              "| paper says | we find | agree? |", "|---|---|---|"]
     lines += [f"| {c['paper']} | {c['found']} | {c['agree']} |" for c in rows]
     lines.append("")
     lines.append(
         "Where we disagree the causes are the model, not noise: our walls slip (the bumpy, "
         "leaky row of spheres of `wall_cell_z`), our fibers are exactly rigid (no penalty "
         "scheme), and near a plane we use the exact sphere–plane resistance where the paper "
-        "used its lubrication asymptotes.")
+        "used its lubrication asymptotes. **Caveat:** against a true plane wall (3D BEM, "
+        "`wall_fiber_bem`, full suite) the default cell (Lz = 8) turns a near-wall chain "
+        "too fast where its spheres sit in the taper of the exact correction (δ = 2–4): the "
+        "correction pulls them toward the plane wall's no-slip Couette flow while the bumpy "
+        "wall's own background slips. A nearly closed wall (Lz = 2.5) with the correction "
+        "at full weight over the fiber agrees with BEM to 1–3 % in Ω; the near-wall rows "
+        "of this table are therefore a property of the paper's bumpy-wall model at the "
+        "default cell, not of a plane wall. The mean η_r from the wall force and from the "
+        "stresslets differ because the exact wall terms have no stresslet rows and the "
+        "volume-average theorem assumes plane, non-slipping walls.")
+    return "\n".join(lines)
+
+
+@section_text_for("wall_fiber_bem")
+def wall_fiber_bem_text(case: dict[str, Any]) -> str:
+    """SD row walls against the BEM plane wall, as a table."""
+    rows = case["data"]["rows"]
+    lines = ["**Near-wall chain: the paper's row walls (SD) against a plane wall (BEM).**",
+             "", "| L/2l | θ | Ω/γ̇ SD | Ω/γ̇ SD (local γ̇) | Ω/γ̇ BEM | V/γ̇ SD | V/γ̇ BEM |",
+             "|---|---|---|---|---|---|---|"]
+    lines += [f"| {r['L2l']:g} | {np.degrees(r['theta']):.0f}° | {r['omega_sd']:.4f} | "
+              f"{r['omega_sd_local']:.4f} | {r['omega_bem']:.4f} | {r['v_sd']:.4f} | "
+              f"{r['v_bem']:.4f} |" for r in rows]
     return "\n".join(lines)
