@@ -476,9 +476,11 @@ def _solve_at(
         state.wall_positions = xw
         stress = wall_shear_stress(walls, state.wall_force)
         state.viscosity = stress / empty_cell_stress(walls, t, system.ewald_tolerance)
-        # volume-average stress theorem: sigma_xy = mu gamma_dot + (1/V) sum S_xy (exerted on
-        # the fluid by the mobile particles), V = H Lx Lz the volume between the planes
-        s_xy = -float(stresslet[:n_m, 0, 1].sum())
+        # volume-average stress theorem (Batchelor 1970): sigma_xy = mu <2 E_xy> + (1/V) sum
+        # S_xy, with S the particle stresslet (state.stresslet, + (20/3) pi E for a free
+        # sphere) and V = H Lx Lz the volume between the planes; <2 E_xy> = 2U/H for
+        # non-slipping plane walls (ours slip: see the wall_cell_z case)
+        s_xy = float(stresslet[:n_m, 0, 1].sum())
         state.viscosity_stresslet = 1.0 + s_xy / (
             walls.gap * walls.area * walls.shear_rate)
     return state

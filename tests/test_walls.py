@@ -280,3 +280,18 @@ def test_dense_routes_agree_in_the_wall_cell(rng: np.random.Generator) -> None:
         for name in ("body_velocity", "body_omega", "wall_force", "stresslet"):
             x, y = getattr(st, name), getattr(ref, name)
             assert np.abs(x - y).max() <= 1e-9 * max(np.abs(y).max(), 1.0), (route, name)
+
+
+def test_stresslet_viscosity_of_a_free_sphere_at_mid_gap() -> None:
+    """η_r from the stresslets for one free sphere at mid-gap: 1 + S_xy/(V γ̇) with the
+    exact single-sphere stresslet S_xy = (20/3)π E_xy (Batchelor 1970) at the cell's local
+    shear rate (probe spheres), V = H Lx Lz.  Walls and images change the stresslet by
+    O((a/20)^3) ~ 1e-4 relative, so 1e-2 of (η_r − 1) catches a sign or volume error.
+    (The wall-force η_r of the same cell is about half of it: the leaky rows pass part of
+    the particle's stress to the fluid layer; information, see the wall_cell_z case.)"""
+    from benchmarks.cases.walls import local_shear
+
+    g_loc = local_shear(W, 20.0)
+    st = sd.solve(sd.System(spheres=[sd.Sphere((41.0, 20.0))], walls=W))
+    ref = (20 * math.pi / 3) * (0.5 * g_loc) / (W.gap * W.area * W.shear_rate)
+    assert st.viscosity_stresslet - 1.0 == pytest.approx(ref, rel=1e-2)
