@@ -444,16 +444,22 @@ def config_from_dict(data: dict, source: str | None = None) -> RunConfig:
     return RunConfig(source=source, raw=copy.deepcopy(data), **kw)
 
 
-def load_config(path: str | Path) -> RunConfig:
-    """Read and validate a TOML config file (see the module docstring for the schema)."""
+def read_toml(path: str | Path, what: str = "config") -> dict[str, Any]:
+    """The TOML document at ``path``; a missing file or bad TOML is a ``ValueError``."""
     p = Path(path)
     try:
         with open(p, "rb") as fh:
-            data = tomllib.load(fh)
+            return tomllib.load(fh)
     except FileNotFoundError:
-        raise ValueError(f"{p}: no such config file") from None
+        raise ValueError(f"{p}: no such {what} file") from None
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"{p}: not valid TOML: {exc}") from None
+
+
+def load_config(path: str | Path) -> RunConfig:
+    """Read and validate a TOML config file (see the module docstring for the schema)."""
+    p = Path(path)
+    data = read_toml(p)
     try:
         return config_from_dict(data, source=str(p))
     except ValueError as exc:

@@ -459,7 +459,7 @@ def _slug(v: Any) -> str:
 
 def sweep_from_dict(doc: dict, root: Path = Path("."), source: str | None = None) -> Sweep:
     """Validate a parsed sweep file; every run's config is validated too."""
-    from sd.config import _flatten, tomllib
+    from sd.config import _flatten, read_toml
 
     where = f"{source}: " if source else ""
     unknown = sorted(set(doc) - set(_SWEEP_KEYS))
@@ -472,12 +472,9 @@ def sweep_from_dict(doc: dict, root: Path = Path("."), source: str | None = None
     if isinstance(base, str):
         p = root / base
         try:
-            with open(p, "rb") as fh:
-                base = tomllib.load(fh)
-        except FileNotFoundError:
-            raise ValueError(f"{where}base: no such config file {p}") from None
-        except tomllib.TOMLDecodeError as exc:
-            raise ValueError(f"{where}base: {p} is not valid TOML: {exc}") from None
+            base = read_toml(p)
+        except ValueError as exc:
+            raise ValueError(f"{where}base: {exc}") from None
         base_source = str(p)
     elif not isinstance(base, dict):
         raise ValueError(f"{where}base must be a file name or a table, got {base!r}")
@@ -534,16 +531,10 @@ def sweep_from_dict(doc: dict, root: Path = Path("."), source: str | None = None
 
 def load_sweep(path: str | Path) -> Sweep:
     """Read and validate a sweep file (TOML)."""
-    from sd.config import tomllib
+    from sd.config import read_toml
 
     p = Path(path)
-    try:
-        with open(p, "rb") as fh:
-            doc = tomllib.load(fh)
-    except FileNotFoundError:
-        raise ValueError(f"{p}: no such sweep file") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ValueError(f"{p}: not valid TOML: {exc}") from None
+    doc = read_toml(p, "sweep")
     return sweep_from_dict(doc, root=p.parent, source=str(p))
 
 
