@@ -51,8 +51,10 @@ class State:
     """Instantaneous solution for one configuration.
 
     Body quantities are in-plane: velocities (x, y) and angular velocity about z.
-    ``stresslet`` is the hydrodynamic stresslet *on* each sphere (N, 3, 3)
-    (zero components outside the active set stay zero).
+    ``stresslet`` is the particle stresslet S of each sphere (N, 3, 3) in Batchelor's
+    (1970) sense — the symmetric first moment of the traction the fluid exerts on it, so a
+    free sphere in shear has S = +(20/3)π E∞ and the particles add (1/V) Σ S to the bulk
+    stress (zero components outside the active set stay zero).
     """
 
     fiber_velocity: np.ndarray  # (n_fib, 2)
