@@ -272,6 +272,15 @@ def _schur_route(
     return q, f + f_c
 
 
+def _apply_blocks(loc: np.ndarray, blocks: np.ndarray, v: np.ndarray, size: int) -> np.ndarray:
+    """L v for the pair blocks (loc, blocks) without assembling L (one product only)."""
+    keep = loc >= 0
+    vv = np.where(keep, v[np.maximum(loc, 0)], 0.0)
+    out = np.zeros(size)
+    np.add.at(out, loc[keep], np.einsum("kij,kj->ki", blocks, vv)[keep])
+    return out
+
+
 def _lubrication_sparse(loc: np.ndarray, blocks: np.ndarray, size: int) -> sps.csr_matrix:
     rows = np.repeat(loc, 22, axis=1).ravel()
     cols = np.tile(loc, (1, 22)).ravel()
@@ -396,7 +405,7 @@ def _solve_at(
             # flow (not the cell frame's zero); the exact wall terms relative to Couette
             bg = wall_background(M, w, n, n_m)
             if len(loc):
-                f_c -= _lubrication_sparse(loc, blocks, na) @ bg.u
+                f_c -= _apply_blocks(loc, blocks, bg.u, na)
             near_terms = wall_terms(system, x, n_m, M, bg)
             loc = np.vstack([loc.reshape(-1, 22), near_terms.loc])
             blocks = np.concatenate([blocks, near_terms.blocks])
@@ -409,8 +418,7 @@ def _solve_at(
         # the walls' kinematic rows are prescribed: eliminate them with the strain rows,
         # so the Schur complement is taken on the mobile spheres' rows only (~10 % fewer
         # flops at 300 spheres + 80 wall spheres)
-        i = np.arange(n_m)
-        keep = np.concatenate([2 * i, 2 * i + 1, 2 * n + i])
+        keep = sphere_rows(n, np.arange(n_m))[:, :3].ravel()
         rest = np.setdiff1d(np.arange(na), keep, assume_unique=True)
         perm = np.concatenate([keep, rest])
         inv = np.empty_like(perm)

@@ -104,9 +104,14 @@ class Fiber:
         object.__setattr__(self, "torque", _finite("Fiber.torque", self.torque))
 
     @property
+    def length(self) -> float:
+        """End-to-end length 2l = (n − 1)·spacing + 2 (units of a)."""
+        return (self.n_spheres - 1) * self.spacing + 2.0
+
+    @property
     def aspect_ratio(self) -> float:
         """True aspect ratio a_r = length / diameter (= n_spheres when touching)."""
-        return ((self.n_spheres - 1) * self.spacing + 2.0) / 2.0
+        return self.length / 2.0
 
     def body_offsets(self) -> np.ndarray:
         """Sphere centres relative to the centroid in the body frame, (n, 2) along +x."""
@@ -303,7 +308,7 @@ class System:
         """Bodies fit the periodic cell; the cut-off sees one image; centres wrapped."""
         L = self.box.lengths
         for i, f in enumerate(self.fibers):
-            length = (f.n_spheres - 1) * f.spacing + 2.0
+            length = f.length
             if length > min(L[0], L[1]):
                 raise ValueError(
                     f"System.fibers[{i}]: a fiber of length {length:g} does not fit the periodic "
@@ -330,7 +335,7 @@ class System:
         """Bodies fit the wall cell: inside the gap, shorter than Lx."""
         w = self.walls
         for i, f in enumerate(self.fibers):
-            length = (f.n_spheres - 1) * f.spacing + 2.0
+            length = f.length
             if length > w.length:
                 raise ValueError(
                     f"System.fibers[{i}]: a fiber of length {length:g} is longer than the cell "
@@ -445,16 +450,17 @@ class System:
         if not np.all(np.isfinite(x)):
             raise ValueError("body centres/angles must be finite (got NaN or inf)")
         if self.walls is not None:
-            try:
-                self.walls.check_inside(x[:, 1], self.min_gap)
-            except ValueError as exc:
-                i = int(np.flatnonzero((x[:, 1] < 1 + self.min_gap - 1e-12)
-                                       | (x[:, 1] > self.walls.gap - 1 - self.min_gap
-                                          + 1e-12))[0])
+            bad = self.walls.outside(x[:, 1], self.min_gap)
+            if bad.size:
+                i = int(bad[0])
                 b = int(self.body_of_sphere()[i])
-                raise OverlapError(f"body {b}: {exc}", bodies=(b, -1), spheres=(i, -1),
-                                   distance=float(min(x[i, 1], self.walls.gap - x[i, 1]))
-                                   ) from None
+                gap = self.walls.gap
+                raise OverlapError(
+                    f"body {b}: sphere {i} at y = {x[i, 1]:.6g} overlaps a wall plane: sphere "
+                    f"centres must lie in [{1 + self.min_gap:g}, {gap - 1 - self.min_gap:g}] "
+                    f"(radius 1 + System.min_gap from y = 0 and y = H = {gap:g})",
+                    bodies=(b, -1), spheres=(i, -1),
+                    distance=float(min(x[i, 1], gap - x[i, 1])))
         if x.shape[0] < 2:
             return
         body = self.body_of_sphere()

@@ -183,18 +183,11 @@ class Walls:
         """Couette velocity u_c(y) = U (2y/H − 1) (no slip on both planes)."""
         return self.speed * (2.0 * np.asarray(y, dtype=float) / self.gap - 1.0)
 
-    def check_inside(self, y: np.ndarray, min_gap: float = 0.0) -> None:
-        """``ValueError`` if a sphere centre (radius 1) crosses a wall plane."""
+    def outside(self, y: np.ndarray, min_gap: float = 0.0) -> np.ndarray:
+        """Indices of the sphere centres (radius 1) closer than ``min_gap`` to a wall plane."""
         y = np.asarray(y, dtype=float)
         lo, hi = 1.0 + min_gap - 1e-12, self.gap - 1.0 - min_gap + 1e-12
-        bad = np.flatnonzero((y < lo) | (y > hi))
-        if bad.size:
-            i = int(bad[0])
-            raise ValueError(
-                f"sphere {i} at y = {y[i]:.6g} overlaps a wall plane: sphere centres must lie in "
-                f"[{1 + min_gap:g}, {self.gap - 1 - min_gap:g}] (radius 1 + System.min_gap "
-                f"from y = 0 and y = H = {self.gap:g})"
-            )
+        return np.flatnonzero((y < lo) | (y > hi))
 
 
 # -------------------------------------------------------------------------------------

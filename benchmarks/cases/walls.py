@@ -161,8 +161,7 @@ def wall_cell_empty(ctx: RunContext) -> CaseResult:
     ys = np.linspace(1.5, w.gap - 1.5, 21)
     probe = np.array([_probe(w, y) for y in ys])
     couette = w.couette(ys)
-    mid = np.abs(probe[w.gap / 2 == ys, 0]).max() if np.any(ys == w.gap / 2) else abs(
-        _probe(w, w.gap / 2)[0])
+    mid = abs(_probe(w, 0.5 * w.gap)[0])
     return CaseResult(
         metrics=[
             Metric("max |η_r − 1| (t = 0, 0.25, 0.7)", float(np.abs(np.array(etas) - 1).max()),
