@@ -444,13 +444,13 @@ def simulate(
         """Is the state after k completed steps a saved one?"""
         return k == 0 or k % save_every == 0 or k == n_steps
 
-    def snapshot(final_omega: bool = True) -> Trajectory:
+    def snapshot() -> Trajectory:
         done, t_cur, c_cur, a_cur, prv, hp = cur
         if is_save(done) and saved[-1][0] != t_cur:
             saved.append((t_cur, c_cur.copy(), a_cur.copy()))  # interrupted before the save
         om = list(ws)
         n = len(saved)
-        if len(om) < n and final_omega:
+        if len(om) < n:
             try:
                 om.append(rhs(saved[-1][1], saved[-1][2], saved[-1][0])[2])
             except Exception:  # the last saved state itself cannot be solved
