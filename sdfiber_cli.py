@@ -27,14 +27,20 @@ def _bench_list(args: argparse.Namespace) -> int:
     w = max(len(n) for n in cases)
     for c in cases.values():
         first = c.description.strip().splitlines()[0] if c.description.strip() else ""
-        print(f"{c.name:<{w}}  [{c.suite}]  {first}")
+        tags = c.suite + (",perf" if c.perf else "")
+        kind = "study" if c.study else "check"
+        print(f"{c.name:<{w}}  [{tags:<13}] {kind:<5}  {first}")
+    n_study = sum(c.study for c in cases.values())
+    print(f"\n{len(cases)} cases: {len(cases) - n_study} checks, {n_study} studies "
+          "(a study produces figures/tables and backs no validation claim)")
     return 0
 
 
 def _bench_run(args: argparse.Namespace) -> int:
     from benchmarks.runner import run
 
-    doc = run(suite=args.suite, names=args.case or None, out=args.out)
+    doc = run(suite=args.suite, names=args.case or None, out=args.out,
+              stop_on_failure=args.stop_on_failure)
     return _verdict(doc)
 
 
@@ -129,6 +135,7 @@ EXIT_CODES = """exit status:
 
 def build_parser() -> argparse.ArgumentParser:
     """The ``sdfiber`` argument parser."""
+    from benchmarks.registry import SUITES
     p = argparse.ArgumentParser(
         prog="sdfiber", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
@@ -151,7 +158,11 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=EXIT_CODES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    br.add_argument("--suite", choices=("quick", "full"), default="quick")
+    br.add_argument("--suite", choices=SUITES, default="quick",
+                    help="quick (the main job, CI) ⊂ standard ⊂ full; perf: the timing "
+                         "cases with their targets checked (run it on an idle machine)")
+    br.add_argument("--stop-on-failure", action="store_true",
+                    help="stop after the first case that fails")
     br.add_argument("--case", action="append", metavar="NAME", help="run only this case (repeat)")
     br.add_argument("--out", default="results", help="output folder (default: results/)")
     br.set_defaults(func=_bench_run)

@@ -16,10 +16,24 @@ live in ``benchmarks/cases/*.py`` and register themselves with :func:`register`:
         return CaseResult(metrics=[Metric("T(a_r=2)", T, T_ref, tolerance=0.02,
                                           reason="...")], params={...}, data={...})
 
-``suite`` is the smallest suite a case belongs to: a ``"quick"`` case runs in
-both the quick and the full suite, a ``"full"`` case only in the full one.
-``ctx.suite`` tells the case which suite is running so it may use a finer
-resolution in the full suite.  ``data`` carries arrays (as lists) for the
+``suite`` is the smallest suite a case belongs to; the suites nest,
+``quick`` ⊂ ``standard`` ⊂ ``full``: a ``"quick"`` case runs in all three, a
+``"standard"`` case in standard and full, a ``"full"`` case only in full.  The
+``perf`` suite is separate: it runs the cases registered with ``perf=True``
+(timing cases) and is the only suite in which a timing metric
+(``Metric(..., timing=True)``) is checked against its target — elsewhere a
+timing is a measurement, shown with its target, and a busy machine never fails
+a correct run (run ``--suite perf`` on an idle machine).  ``ctx.suite`` tells
+the case which suite is running so it may use a finer resolution in the full
+suite.
+
+Every case either returns at least one *checked* metric (a tolerance fixed in
+advance, with its reason; timings do not count) or is registered as a study
+(``study=True``: a figure/table producer whose metrics are all information).
+The runner enforces this: a non-study case without a check, a check without a
+reason, or a study with a check is a case error, which fails the run.
+
+``data`` carries arrays (as lists) for the
 report's figures; it is written to ``results.json`` under the case.
 """
 
@@ -30,7 +44,14 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
-SUITES = ("quick", "full")
+SUITES = ("quick", "standard", "full", "perf")
+
+#: The nested suites, smallest first (``perf`` is separate).
+NESTED = ("quick", "standard", "full")
+
+#: Outcomes a paper claim can have (see :func:`claim_metric`).
+CLAIM_OUTCOMES = ("reproduced", "partly reproduced", "not reproduced", "not defined",
+                  "not tested")
 
 
 @dataclass
@@ -44,6 +65,11 @@ class Metric:
     the tolerance is what it is.  ``passed`` is ``None`` for informational
     metrics (``tolerance=None``).  ``bound=True`` makes the reference an upper
     bound (e.g. a time target): passed iff value ≤ reference · (1 + tolerance).
+    ``timing=True`` marks a wall-time target: checked only in the ``perf``
+    suite, information (with its target) elsewhere.  ``kind`` is ``"claim"``
+    for a paper claim's recorded outcome (:func:`claim_metric`), else
+    ``"value"``; ``value_text``/``reference_text`` are what the report shows for
+    such coded values.
     """
 
     name: str
@@ -54,6 +80,10 @@ class Metric:
     absolute: bool = False
     unit: str = ""
     bound: bool = False
+    timing: bool = False
+    kind: str = "value"
+    value_text: str = ""
+    reference_text: str = ""
 
     @property
     def error(self) -> float:
@@ -77,15 +107,34 @@ class Metric:
             return bool(self.value <= self.reference_value * (1.0 + self.tolerance))
         return bool(math.isfinite(self.rel_error) and self.rel_error <= self.tolerance)
 
-    def to_json(self) -> dict[str, Any]:
-        """Schema ``sdfiber.bench/1`` metric record (plus a few added keys)."""
+    @property
+    def is_check(self) -> bool:
+        """A metric that can fail outside the perf suite (a tolerance, not a timing)."""
+        return self.tolerance is not None and not self.timing
+
+    def to_json(self, check_timing: bool = False) -> dict[str, Any]:
+        """Schema ``sdfiber.bench/1`` metric record (plus a few added keys).
+
+        A timing metric's ``passed`` is ``None`` unless ``check_timing`` (the perf
+        suite); its would-be verdict is kept as ``target_met``.
+        """
+        passed = self.passed
+        rec_timing: dict[str, Any] = {}
+        if self.timing:
+            rec_timing = {"timing": True, "target_met": passed}
+            if not check_timing:
+                passed = None
         return {
             "name": self.name,
             "value": float(self.value),
             "reference_value": float(self.reference_value),
             "rel_error": float(self.rel_error),
             "tolerance": None if self.tolerance is None else float(self.tolerance),
-            "passed": self.passed,
+            "passed": passed,
+            **rec_timing,
+            "kind": self.kind,
+            **({"value_text": self.value_text} if self.value_text else {}),
+            **({"reference_text": self.reference_text} if self.reference_text else {}),
             "signed_error": float(self.error),
             "error_kind": "upper bound"
             if self.bound
@@ -127,10 +176,14 @@ class Case:
     reference: str
     description: str
     run: Callable[[RunContext], CaseResult]
+    study: bool = False
+    perf: bool = False
 
     def in_suite(self, suite: str) -> bool:
-        """True if this case runs in ``suite``."""
-        return suite == "full" or self.suite == "quick"
+        """True if this case runs in ``suite`` (quick ⊂ standard ⊂ full; perf = ``perf`` cases)."""
+        if suite == "perf":
+            return self.perf
+        return NESTED.index(self.suite) <= NESTED.index(suite)
 
 
 CASES: dict[str, Case] = {}
@@ -149,16 +202,22 @@ def best_time(fn: Callable[[], object], repeat: int = 3) -> float:
 
 
 def register(
-    name: str, *, suite: str, solver: str, reference: str, description: str = ""
+    name: str, *, suite: str, solver: str, reference: str, description: str = "",
+    study: bool = False, perf: bool = False,
 ) -> Callable[[Callable[[RunContext], CaseResult]], Callable[[RunContext], CaseResult]]:
-    """Decorator registering a case function under ``name``."""
-    if suite not in SUITES:
-        raise ValueError(f"suite must be one of {SUITES}, got {suite!r}")
+    """Decorator registering a case function under ``name``.
+
+    ``suite``: the smallest of :data:`NESTED` the case runs in; ``study``: a
+    figure/table producer without checks; ``perf``: also in the perf suite.
+    """
+    if suite not in NESTED:
+        raise ValueError(f"suite must be one of {NESTED}, got {suite!r}")
 
     def deco(fn: Callable[[RunContext], CaseResult]) -> Callable[[RunContext], CaseResult]:
         if name in CASES:
             raise ValueError(f"benchmark case {name!r} registered twice")
-        CASES[name] = Case(name, suite, solver, reference, description or (fn.__doc__ or ""), fn)
+        CASES[name] = Case(name, suite, solver, reference, description or (fn.__doc__ or ""), fn,
+                           study=study, perf=perf)
         return fn
 
     return deco
@@ -169,3 +228,39 @@ def load_cases() -> dict[str, Case]:
     from benchmarks import cases  # noqa: F401  (imports register the cases)
 
     return CASES
+
+
+def claim_metric(claim: str, found: str, recorded: str, reason: str) -> Metric:
+    """A paper claim as a check of its recorded outcome.
+
+    ``found`` is the outcome this run measured, ``recorded`` the outcome the case
+    records (both from :data:`CLAIM_OUTCOMES`), ``reason`` why it is recorded so
+    (the measured cause when not reproduced).  The metric fails when the measured
+    outcome changes: a change must be re-argued in the commit.
+    """
+    for label, v in (("found", found), ("recorded", recorded)):
+        if v not in CLAIM_OUTCOMES:
+            raise ValueError(f"claim_metric: {label}={v!r} is not one of {CLAIM_OUTCOMES}")
+    return Metric(f"claim: {claim}", float(CLAIM_OUTCOMES.index(found)),
+                  float(CLAIM_OUTCOMES.index(recorded)), 0.0, reason=reason, absolute=True,
+                  kind="claim", value_text=found, reference_text=recorded)
+
+
+def timing_metric(name: str, value: float, target: float, reason: str) -> Metric:
+    """A wall-time ``value`` (s) against an upper ``target`` (checked in the perf suite only)."""
+    return Metric(name, value, target, 0.0, bound=True, unit="s", timing=True, reason=reason)
+
+
+def case_problems(case: Case, metrics: list[Metric]) -> list[str]:
+    """What makes a case's result unacceptable under the check rules (module docstring)."""
+    out = []
+    checks = [m for m in metrics if m.is_check]
+    if case.study and checks:
+        out.append(f"study {case.name!r} returned checked metrics "
+                   f"{[m.name for m in checks][:3]}: register it as a check or drop tolerances")
+    if not case.study and not checks:
+        out.append(f"case {case.name!r} has no checked metric: add a check against an "
+                   "independent reference, or register it with study=True")
+    out += [f"checked metric {m.name!r} has no reason for its tolerance"
+            for m in checks if not m.reason.strip()]
+    return out

@@ -10,8 +10,12 @@ read it)::
                 "wall_time_s", ...}]}
 
 Added keys (allowed by the schema): ``description``, ``status``
-("ok"/"error"), ``error`` (traceback text), ``data`` (figure arrays), metric
-``signed_error``/``error_kind``/``reason``/``unit``.  The file is rewritten
+("ok"/"error"), ``error`` (traceback text), ``data`` (figure arrays), ``study``
+(a figure/table producer without checks), ``perf`` (a timing case), ``n_checks``;
+metric ``signed_error``/``error_kind``/``reason``/``unit``/``kind`` ("value" or
+"claim")/``value_text``/``reference_text``, and for timings ``timing: true`` with
+``target_met`` (``passed`` is null outside the perf suite).  Top level:
+``machine`` (cores, load average before and after, BLAS, numba threads).  The file is rewritten
 after every case, so an interrupted run keeps what finished.
 """
 
@@ -25,7 +29,7 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-from benchmarks.registry import SUITES, Case, RunContext, load_cases
+from benchmarks.registry import SUITES, Case, RunContext, case_problems, load_cases
 
 SCHEMA = "sdfiber.bench/1"
 
@@ -85,14 +89,20 @@ def run_case(case: Case, ctx: RunContext) -> dict[str, Any]:
         "reference": case.reference,
         "description": case.description.strip(),
     }
+    rec.update(study=case.study, perf=case.perf)
     try:
         res = case.run(ctx)
         rec.update(
             params=_jsonable(res.params),
-            metrics=[_jsonable(m.to_json()) for m in res.metrics],
+            metrics=[_jsonable(m.to_json(check_timing=ctx.suite == "perf"))
+                     for m in res.metrics],
             data=_jsonable(res.data),
             status="ok",
+            n_checks=sum(m.is_check for m in res.metrics),
         )
+        problems = case_problems(case, res.metrics)
+        if problems:
+            rec.update(status="error", error="check rules: " + "; ".join(problems))
     except Exception:
         rec.update(params={}, metrics=[], data={}, status="error", error=traceback.format_exc())
     rec["wall_time_s"] = time.perf_counter() - t0
@@ -129,13 +139,47 @@ def format_table(cases: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
+def machine_info() -> dict[str, Any]:
+    """Cores, load average, BLAS and numba threads: what a timing depends on."""
+    info: dict[str, Any] = {"cores": os.cpu_count()}
+    try:
+        info["load_average"] = list(os.getloadavg())
+    except OSError:  # not on every platform
+        info["load_average"] = None
+    try:
+        import numpy  # noqa: F401  (loads the BLAS that threadpoolctl reports)
+        from threadpoolctl import threadpool_info
+
+        info["blas"] = [f"{d.get('internal_api')} {d.get('version')} "
+                        f"({d.get('num_threads')} threads)" for d in threadpool_info()
+                        if d.get("user_api") == "blas"]
+    except Exception:  # threadpoolctl missing or failing: not essential
+        info["blas"] = None
+    try:
+        import numba
+
+        info["numba_threads"] = int(numba.config.NUMBA_NUM_THREADS)
+    except Exception:
+        info["numba_threads"] = None
+    return info
+
+
+def _failed(rec: dict[str, Any]) -> bool:
+    return rec.get("status") != "ok" or any(m["passed"] is False for m in rec["metrics"])
+
+
 def run(
     suite: str = "quick",
     names: list[str] | None = None,
     out: str | Path = "results",
     verbose: bool = True,
+    stop_on_failure: bool = False,
 ) -> dict[str, Any]:
-    """Run the selected cases, print the table and write ``out/results.json``."""
+    """Run the selected cases, print the table and write ``out/results.json``.
+
+    ``stop_on_failure``: stop after the first case that fails or errors (the
+    mutation runs use it; the results file then holds the cases run so far).
+    """
     cases = select_cases(suite, names)
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -145,6 +189,7 @@ def run(
         "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
         "version": _version(),
         "suite": suite if not names else "selection",
+        "machine": machine_info(),
         "cases": [],
     }
     ctx = RunContext(suite=suite, verbose=verbose)
@@ -158,6 +203,17 @@ def run(
             status = rec["status"]
             fails = sum(1 for m in rec["metrics"] if m["passed"] is False)
             print(f"    {status}, {fails} failed metric(s), {rec['wall_time_s']:.1f} s", flush=True)
+            if status != "ok":
+                print(f"    {rec['error'].strip().splitlines()[-1]}", flush=True)
+        if stop_on_failure and _failed(rec):
+            doc["stopped_at"] = case.name
+            _write(path, doc)
+            break
+    try:
+        doc["machine"]["load_average_end"] = list(os.getloadavg())
+    except OSError:
+        doc["machine"]["load_average_end"] = None
+    _write(path, doc)
     if verbose:
         print()
         print(format_table(doc["cases"]))

@@ -198,6 +198,7 @@ def bem_two_sphere(ctx: RunContext) -> CaseResult:
 # ---------------------------------------------------------------------------------------
 @register(
     "bem_chain_quick",
+    perf=True,
     suite="quick",
     solver="reference.bem chain_in_shear; sd.solve (far field, lubricated) compared",
     reference="BEM extrapolated (levels 0-2)",
@@ -218,6 +219,7 @@ def bem_chain_quick(ctx: RunContext) -> CaseResult:
                reason="issue 11: one 4-sphere chain to 1e-3; estimate = |Richardson step| "
                "(or the last level change when the sequence is not monotone)"),
         Metric("BEM wall time, 3 levels", wall, 60.0, tolerance=0.0, bound=True, unit="s",
+               timing=True,
                reason="issue 11: ≤ 60 s on 2 cores (here: whatever the machine gives)"),
         Metric("SD lubricated Ω vs BEM", sd_lub, W.value, tolerance=None),
         Metric("SD far-field Ω vs BEM", sd_ff, W.value, tolerance=None),

@@ -307,6 +307,7 @@ def zick_homsy(ctx: RunContext) -> CaseResult:
 
 @register(
     "performance_ewald",
+    perf=True,
     suite="full",
     solver="sd.ewald (cached EwaldOperator), numba on 2 cores + BLAS syrk",
     reference="issue-3 step-time targets: 0.1 s (N=100), 0.3 s (N=200), 5 s (N=1000)",
@@ -350,6 +351,7 @@ def performance_ewald(ctx: RunContext) -> CaseResult:
                         0.0,
                         bound=True,
                         unit="s",
+                        timing=True,
                         reason="issue-3 whole-step target is an upper bound; "
                         "the Ewald build and the factorisation are most of "
                         "a step (timings vary with machine load)",

@@ -361,6 +361,7 @@ def plane_fiber_bem(ctx: RunContext) -> CaseResult:
 
 @register(
     "plane_performance",
+    perf=True,
     suite="quick",
     solver="sd.solve with sd.PlaneWall (lubricated)",
     reference="issue targets: fiber of 8 above a plane <= 5 ms; 200 free spheres <= 0.3 s "
@@ -383,8 +384,8 @@ def plane_performance(ctx: RunContext) -> CaseResult:
     t_many = best_time(lambda: solve_configuration(many, many.body_centers(),
                                                    many.body_angles(), True), repeat=3)
     return CaseResult(metrics=[
-        Metric("fiber of 8 solve", t_fib, 5e-3, 0.0, bound=True, unit="s",
+        Metric("fiber of 8 solve", t_fib, 5e-3, 0.0, bound=True, unit="s", timing=True,
                reason="issue target"),
-        Metric("200 spheres solve", t_many, 0.3, 0.0, bound=True, unit="s",
+        Metric("200 spheres solve", t_many, 0.3, 0.0, bound=True, unit="s", timing=True,
                reason="issue target"),
     ], params={"n_many": 200}, data={})

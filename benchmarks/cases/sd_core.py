@@ -140,6 +140,7 @@ def _start_time(env_extra: dict[str, str]) -> float:
 
 @register(
     "start_up",
+    perf=True,
     suite="quick",
     solver="sd: fresh interpreter, import + first periodic solve with lubrication",
     reference="issue 3 targets: cold start (numba compilation) ≤ 20 s; cached start fast",
@@ -162,9 +163,9 @@ def start_up(ctx: RunContext) -> CaseResult:
         ctx.progress(f"cached start {warm:.1f} s")
     return CaseResult(
         metrics=[
-            Metric("cold start (s)", cold, 20.0, 0.0, bound=True, unit="s",
+            Metric("cold start (s)", cold, 20.0, 0.0, bound=True, unit="s", timing=True,
                    reason="the issue's target for numba compilation on this machine"),
-            Metric("cached start (s)", warm, 5.0, 0.0, bound=True, unit="s",
+            Metric("cached start (s)", warm, 5.0, 0.0, bound=True, unit="s", timing=True,
                    reason="cached kernels must load quickly; 5 s covers interpreter, numpy, "
                    "scipy and numba imports on a loaded 2-core machine"),
         ],
@@ -175,6 +176,7 @@ def start_up(ctx: RunContext) -> CaseResult:
 
 @register(
     "performance",
+    perf=True,
     suite="quick",
     solver="sd: periodic monolayer of free spheres, lubrication on",
     reference="targets of issue 3: 0.1 s (N=100), 0.3 s (N=200), 5 s (N=1000) per step",
@@ -202,7 +204,7 @@ def performance(ctx: RunContext) -> CaseResult:
         ctx.progress(f"N = {n}: {t:.3f} s (free spheres), {tf:.3f} s (fibers of 4)")
         if n in targets:
             metrics.append(Metric(f"step time N={n} (s) vs target", t, targets[n], 0.0,
-                                  bound=True, unit="s",
+                                  bound=True, unit="s", timing=True,
                                   reason="the issue's target on this 2-core machine (an upper "
                                   "bound; timings vary with machine load)"))
     p = float(np.polyfit(np.log(ns), np.log(times), 1)[0])

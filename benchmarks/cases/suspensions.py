@@ -808,6 +808,7 @@ def _perf_system(n_total: int, a_r: int, phi: float = 0.3, seed: int = 7) -> sd.
 
 @register(
     "suspension_performance",
+    perf=True,
     suite="quick",
     solver="sd.solve in the wall cell (H = 40, Lx scaled), random suspension at φ = 0.3, "
     "lubrication, exact wall terms and repulsion",
@@ -869,7 +870,7 @@ def suspension_performance(ctx: RunContext) -> CaseResult:
     t300_1 = timed(lambda: sd.solve(s300), 3, "1")
     metrics.append(Metric(
         "default cell, 300 free spheres + 80 wall spheres: one step [s]", t300, 0.5, 0.0,
-        bound=True, unit="s",
+        bound=True, unit="s", timing=True,
         reason="issue target on this 2-core machine, sd's default threading (an upper "
         f"bound; timings vary with the machine's load). With BLAS held to one thread: "
         f"{t300_1:.3f} s (the cell's 2280 rows are above sd.linalg's 2000-row threshold)"))

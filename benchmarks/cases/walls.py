@@ -279,6 +279,7 @@ def wall_fiber_far(ctx: RunContext) -> CaseResult:
 
 @register(
     "wall_cell_performance",
+    perf=True,
     suite="quick",
     solver="sd.solve in the wall cell (H = 40, Lx = 80: 80 wall spheres)",
     reference="issue targets: fiber of 4 <= 0.05 s; 300 free spheres <= 0.5 s (2 cores)",
@@ -303,8 +304,9 @@ def wall_cell_performance(ctx: RunContext) -> CaseResult:
     return CaseResult(
         metrics=[
             Metric("one solve, fiber of 4 + walls [s]", t_fib, 0.05, 0.0, bound=True, unit="s",
+                   timing=True,
                    reason="issue target (one step of the cell)"),
-            Metric("one solve, 300 spheres + walls [s]", t_many, 0.5, 0.0, bound=True,
+            Metric("one solve, 300 spheres + walls [s]", t_many, 0.5, 0.0, bound=True, timing=True,
                    unit="s", reason="issue target"),
         ],
         params={"n_wall_spheres": 2 * w.n_per_wall},
