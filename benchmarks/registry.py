@@ -84,6 +84,8 @@ class Metric:
     kind: str = "value"
     value_text: str = ""
     reference_text: str = ""
+    claim_id: str = ""
+    cell: str = ""
 
     @property
     def error(self) -> float:
@@ -135,6 +137,7 @@ class Metric:
             "kind": self.kind,
             **({"value_text": self.value_text} if self.value_text else {}),
             **({"reference_text": self.reference_text} if self.reference_text else {}),
+            **({"claim_id": self.claim_id, "cell": self.cell} if self.claim_id else {}),
             "signed_error": float(self.error),
             "error_kind": "upper bound"
             if self.bound
@@ -230,20 +233,30 @@ def load_cases() -> dict[str, Case]:
     return CASES
 
 
-def claim_metric(claim: str, found: str, recorded: str, reason: str) -> Metric:
-    """A paper claim as a check of its recorded outcome.
+def claim_metric(claim_id: str, cell: str, found: str, recorded: str, reason: str,
+                 detail: str = "") -> Metric:
+    """A paper claim (``benchmarks.claims`` id) as a check of its recorded outcome.
 
-    ``found`` is the outcome this run measured, ``recorded`` the outcome the case
-    records (both from :data:`CLAIM_OUTCOMES`), ``reason`` why it is recorded so
-    (the measured cause when not reproduced).  The metric fails when the measured
-    outcome changes: a change must be re-argued in the commit.
+    ``cell``: where it was measured (``"rows"``, ``"planes"``, ``"bulk"``,
+    ``"unbounded"`` …); ``found`` the outcome this run measured, ``recorded`` the
+    outcome the case records (both from :data:`CLAIM_OUTCOMES`); ``reason`` why it
+    is recorded so (the measured cause when not reproduced); ``detail`` the
+    numbers behind ``found``.  The metric fails when the measured outcome changes:
+    a change must be re-argued in the commit.
     """
+    from benchmarks.claims import CLAIM_IDS
+
+    if claim_id not in CLAIM_IDS:
+        raise ValueError(f"claim_metric: unknown claim id {claim_id!r} (benchmarks/claims.py)")
     for label, v in (("found", found), ("recorded", recorded)):
         if v not in CLAIM_OUTCOMES:
             raise ValueError(f"claim_metric: {label}={v!r} is not one of {CLAIM_OUTCOMES}")
-    return Metric(f"claim: {claim}", float(CLAIM_OUTCOMES.index(found)),
-                  float(CLAIM_OUTCOMES.index(recorded)), 0.0, reason=reason, absolute=True,
-                  kind="claim", value_text=found, reference_text=recorded)
+    m = Metric(f"claim {claim_id} [{cell}]", float(CLAIM_OUTCOMES.index(found)),
+               float(CLAIM_OUTCOMES.index(recorded)), 0.0,
+               reason=f"{reason}{' — ' + detail if detail else ''}", absolute=True,
+               kind="claim", value_text=found, reference_text=recorded)
+    m.claim_id, m.cell = claim_id, cell
+    return m
 
 
 def timing_metric(name: str, value: float, target: float, reason: str) -> Metric:

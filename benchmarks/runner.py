@@ -15,7 +15,9 @@ Added keys (allowed by the schema): ``description``, ``status``
 metric ``signed_error``/``error_kind``/``reason``/``unit``/``kind`` ("value" or
 "claim")/``value_text``/``reference_text``, and for timings ``timing: true`` with
 ``target_met`` (``passed`` is null outside the perf suite).  Top level:
-``machine`` (cores, load average before and after, BLAS, numba threads).  The file is rewritten
+``machine`` (cores, load average before and after, BLAS, numba threads),
+``paper_claims`` (the catalog of :mod:`benchmarks.claims`; claim metrics carry
+``claim_id`` and ``cell``), ``stopped_at`` (``--stop-on-failure``).  The file is rewritten
 after every case, so an interrupted run keeps what finished.
 """
 
@@ -29,6 +31,7 @@ import traceback
 from pathlib import Path
 from typing import Any
 
+from benchmarks.claims import catalog as claims_catalog
 from benchmarks.registry import SUITES, Case, RunContext, case_problems, load_cases
 
 SCHEMA = "sdfiber.bench/1"
@@ -190,6 +193,7 @@ def run(
         "version": _version(),
         "suite": suite if not names else "selection",
         "machine": machine_info(),
+        "paper_claims": claims_catalog(),
         "cases": [],
     }
     ctx = RunContext(suite=suite, verbose=verbose)
