@@ -30,8 +30,9 @@ suite.
 Every case either returns at least one *checked* metric (a tolerance fixed in
 advance, with its reason; timings do not count) or is registered as a study
 (``study=True``: a figure/table producer whose metrics are all information).
-The runner enforces this: a non-study case without a check, a check without a
-reason, or a study with a check is a case error, which fails the run.
+A perf case may hold timings only (their targets are its checks, in the perf
+suite).  The runner enforces this: a non-study case without a check, a check
+without a reason, or a study with a check is a case error, which fails the run.
 
 ``data`` carries arrays (as lists) for the
 report's figures; it is written to ``results.json`` under the case.
@@ -67,9 +68,11 @@ class Metric:
     bound (e.g. a time target): passed iff value ≤ reference · (1 + tolerance).
     ``timing=True`` marks a wall-time target: checked only in the ``perf``
     suite, information (with its target) elsewhere.  ``kind`` is ``"claim"``
-    for a paper claim's recorded outcome (:func:`claim_metric`), else
-    ``"value"``; ``value_text``/``reference_text`` are what the report shows for
-    such coded values.
+    for a paper claim's recorded outcome (:func:`claim_metric`),
+    ``"consistency"`` for a check of sd against sd (e.g. far from the walls
+    against sd's own unbounded result: it can fail, but it is no independent
+    validation and is counted apart), else ``"value"``;
+    ``value_text``/``reference_text`` are what the report shows for coded values.
     """
 
     name: str
@@ -234,24 +237,26 @@ def load_cases() -> dict[str, Case]:
 
 
 def claim_metric(claim_id: str, cell: str, found: str, recorded: str, reason: str,
-                 detail: str = "") -> Metric:
+                 detail: str = "", label: str = "") -> Metric:
     """A paper claim (``benchmarks.claims`` id) as a check of its recorded outcome.
 
     ``cell``: where it was measured (``"rows"``, ``"planes"``, ``"bulk"``,
     ``"unbounded"`` …); ``found`` the outcome this run measured, ``recorded`` the
     outcome the case records (both from :data:`CLAIM_OUTCOMES`); ``reason`` why it
     is recorded so (the measured cause when not reproduced); ``detail`` the
-    numbers behind ``found``.  The metric fails when the measured outcome changes:
+    numbers behind ``found``; ``label`` qualifies the name (e.g. ``"a_r=4"``).
+    The metric fails when the measured outcome changes:
     a change must be re-argued in the commit.
     """
     from benchmarks.claims import CLAIM_IDS
 
     if claim_id not in CLAIM_IDS:
         raise ValueError(f"claim_metric: unknown claim id {claim_id!r} (benchmarks/claims.py)")
-    for label, v in (("found", found), ("recorded", recorded)):
+    for arg, v in (("found", found), ("recorded", recorded)):
         if v not in CLAIM_OUTCOMES:
-            raise ValueError(f"claim_metric: {label}={v!r} is not one of {CLAIM_OUTCOMES}")
-    m = Metric(f"claim {claim_id} [{cell}]", float(CLAIM_OUTCOMES.index(found)),
+            raise ValueError(f"claim_metric: {arg}={v!r} is not one of {CLAIM_OUTCOMES}")
+    m = Metric(f"claim {claim_id} [{cell}{', ' + label if label else ''}]",
+               float(CLAIM_OUTCOMES.index(found)),
                float(CLAIM_OUTCOMES.index(recorded)), 0.0,
                reason=f"{reason}{' — ' + detail if detail else ''}", absolute=True,
                kind="claim", value_text=found, reference_text=recorded)
@@ -268,6 +273,8 @@ def case_problems(case: Case, metrics: list[Metric]) -> list[str]:
     """What makes a case's result unacceptable under the check rules (module docstring)."""
     out = []
     checks = [m for m in metrics if m.is_check]
+    if case.perf and any(m.timing for m in metrics):
+        checks = checks or [m for m in metrics if m.timing]  # a perf case's check: its target
     if case.study and checks:
         out.append(f"study {case.name!r} returned checked metrics "
                    f"{[m.name for m in checks][:3]}: register it as a check or drop tolerances")

@@ -25,7 +25,7 @@ def test_registered_cases_are_well_formed() -> None:
     cases = load_cases()
     assert {"jeffery_unbounded", "timestep_convergence"} <= set(cases)
     for c in cases.values():
-        assert c.suite in ("quick", "full") and c.solver and c.reference
+        assert c.suite in ("quick", "standard", "full") and c.solver and c.reference
 
 
 def test_run_writes_schema_and_report(tmp_path: Path) -> None:

@@ -108,7 +108,13 @@ def lees_edwards_supercell(ctx: RunContext) -> CaseResult:
             reason=f"s = 0 runs the orthorhombic code path unchanged: identical bits to "
             f"sd/ewald.py at {PRE_LE_COMMIT} (full and monolayer sets)"))
     else:
-        ctx.progress("git history unavailable: the pre-LE bit-for-bit metric is skipped")
+        # never skip silently: the skip is a row of the results and of the report
+        ctx.progress("SKIPPED: git history unavailable, no pre-LE bit-for-bit comparison")
+        metrics.append(Metric(
+            "s=0 vs pre-LE orthorhombic code: SKIPPED", math.nan, 0.0, None, absolute=True,
+            reason=f"information: skipped — this checkout has no git history to read "
+            f"sd/ewald.py at {PRE_LE_COMMIT} from (run from a git clone to include it); the "
+            "s = 1e-300 and s = Lx identities below still check the sheared code path"))
     d1 = float(np.abs(ewald_mobility(x, L, strain_offset=1e-300) - ewald_mobility(x, L)).max())
     metrics.append(Metric(
         "sheared path at s=1e-300 vs s=0, max|ΔM|/max|M|", d1 / scale, 0.0, 1e-14,

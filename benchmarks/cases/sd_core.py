@@ -268,10 +268,14 @@ def unmirrored_resistance(x: np.ndarray, box: np.ndarray | None, cutoff: float,
     suite="quick",
     solver="sd: grand resistance M∞⁻¹ + Σ(R2B − R2B∞), random 3D-solve monolayers, "
     "centre distances ≥ 2.001",
-    reference="reciprocal theorem (R symmetric) checked without mirroring: LU inverse of "
-    "M∞ + pair blocks written block by block (KK 1991, JO 1984); positive dissipation",
-    description="Symmetry of the unmirrored R, sd's R against it, and the smallest "
-    "eigenvalue of R, unbounded and periodic.",
+    reference="independent: the block assembly — an LU inverse of M∞ and pair blocks written "
+    "block by block from reference.pair_tensors (KK 1991, JO 1984), the reciprocal theorem; "
+    "NOT independent: the scalar two-sphere functions and M∞ are sd's own (they are checked "
+    "against exact solutions in two_sphere_resistance / bispherical_two_sphere / "
+    "ewald_hasimoto)",
+    description="Block assembly of R checked independently of sd's: symmetry of the "
+    "unmirrored R, sd's R against it, and the smallest eigenvalue of R, unbounded and "
+    "periodic (sd's scalars and M∞ shared, not checked here).",
 )
 def resistance_spd(ctx: RunContext) -> CaseResult:
     """Worst residuals and worst eigenvalue ratio over random configurations."""
@@ -304,14 +308,14 @@ def resistance_spd(ctx: RunContext) -> CaseResult:
         ctx.progress(f"periodic={periodic}: min λ/λmax so far {min_ratio:.3e}")
     return CaseResult(
         metrics=[
-            Metric("unmirrored R: max |R − Rᵀ| / max |R|", worst_sym, 0.0, 1e-11,
+            Metric("independent assembly: max |R − Rᵀ| / max |R|", worst_sym, 0.0, 1e-11,
                    absolute=True,
                    reason="reciprocal theorem with nothing mirrored: the upper pair blocks "
                    "(B̃, G̃, H̃) from their own formulas against the lower ones, and a general "
                    "LU inverse of M∞; LU round-off n·ε·cond(M∞) ≈ 264 · 2e-16 · 30 ≈ 2e-12 "
                    "(cond(M∞) ≈ 11–30 here)"),
-            Metric("sd R vs unmirrored R: max |Δ| / max |R|", worst_dev, 0.0, 5e-8,
-                   absolute=True,
+            Metric("sd vs independent assembly (shared scalars, M∞): max|Δ|/max|R|", worst_dev,
+                   0.0, 5e-8, absolute=True,
                    reason="sd mirrors its lower blocks, so a sign error there keeps sd's R "
                    "symmetric but fails this; the bound is sd's spline table for R2B∞ "
                    "(1e-9 of max(|f|,1)) × |f∞| ≤ 2.2 × 25 × 6 pairs / max|R| ≥ 6π ≈ 2e-8"),

@@ -42,6 +42,7 @@ from scipy.integrate import trapezoid
 
 import sd
 from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
+from benchmarks.stats import MIN_INDEPENDENT, difference_check, error_bar_problem
 from sd.suspension import areal_fraction
 from sd.timeseries import block_average, combine, mser_truncation
 
@@ -176,7 +177,7 @@ def _series(system: sd.System, pieces: list[sd.Trajectory]) -> dict[str, np.ndar
 def _stats(x: np.ndarray, cut: int) -> dict[str, Any]:
     b = block_average(x[cut:])
     return {"mean": b.mean, "sem": b.sem, "var": float(np.var(x[cut:], ddof=1)),
-            "plateau": b.plateau, "tau": b.tau}
+            "plateau": b.plateau, "tau": b.tau, "n_blocks": int(b.n_blocks)}
 
 
 def run_suspension(spec: dict[str, Any]) -> dict[str, Any]:
@@ -217,6 +218,7 @@ def run_suspension(spec: dict[str, Any]) -> dict[str, Any]:
         "retries": retries, "dt_min_gamma": h_min * g, "wall_s": time.perf_counter() - t0,
         "cut_strain": float(strain[cut]), "n_samples": int(n - cut),
         "eta_mean": st["mean"], "eta_sem": st["sem"], "eta_var": st["var"],
+        "eta_n_blocks": st["n_blocks"], "eta_s_n_blocks": sts["n_blocks"],
         "eta_plateau": st["plateau"], "eta_tau_strain": st["tau"] * dt * g,
         "eta_s_mean": sts["mean"], "eta_s_sem": sts["sem"], "eta_s_var": sts["var"],
         "eta_s_plateau": sts["plateau"],
@@ -282,8 +284,14 @@ def _workers() -> int:
 _STUDY_CACHE: dict[str, dict[str, Any]] = {}
 
 
+def size(suite: str) -> str:
+    """The study size a suite runs: ``"full"`` in the full suite, else ``"quick"``."""
+    return "full" if suite == "full" else "quick"
+
+
 def study_jobs(suite: str) -> list[dict[str, Any]]:
     """The runs of the study for ``suite``: every body × fraction × seed."""
+    suite = size(suite)
     p = STUDY[suite]
     return [{"cell": CELLS[suite], "a_r": a, "phi": phi, "seed": seed, "strain": p["strain"]}
             for a in BODIES for phi in p["phis"] for seed in p["seeds"][phi]]
@@ -291,6 +299,7 @@ def study_jobs(suite: str) -> list[dict[str, Any]]:
 
 def study(suite: str, ctx: RunContext | None = None) -> dict[str, Any]:
     """Run (once per process and suite) and summarise the study: runs and per-point means."""
+    suite = size(suite)
     if suite in _STUDY_CACHE:
         return _STUDY_CACHE[suite]
     jobs = study_jobs(suite)
@@ -307,6 +316,7 @@ def study(suite: str, ctx: RunContext | None = None) -> dict[str, Any]:
             points.append({
                 "a_r": a, "phi": phi, "phi_actual": float(np.mean([r["phi_actual"] for r in rr])),
                 "seeds": [r["seed"] for r in rr], "eta": m, "eta_err": e, "eta_s": ms,
+                "n_independent": int(sum(r["eta_n_blocks"] for r in rr)),
                 "eta_s_err": es, "eta_var": float(np.mean([r["eta_var"] for r in rr])),
                 "cut_strain": float(np.mean([r["cut_strain"] for r in rr])),
                 "plateau": all(r["eta_plateau"] for r in rr),
@@ -324,6 +334,7 @@ def study(suite: str, ctx: RunContext | None = None) -> dict[str, Any]:
 
 
 def _common_params(suite: str) -> dict[str, Any]:
+    suite = size(suite)
     cell = CELLS[suite]
     w = sd.Walls(**cell)
     return {
@@ -507,8 +518,8 @@ def _dynamic_band_jobs(suite: str, coeffs: dict[int, dict[str, Any]]) -> list[di
     """Dilute band suspensions sheared over whole orbits (fibers; spheres in full only).
 
     Dilute runs rarely bring bodies into contact, so Δt = 1 a/U (with the fallback)."""
-    seeds = (1, 2) if suite == "quick" else (1, 2, 3, 4)
-    bodies = (2,) if suite == "quick" else (1, 2, 4)
+    seeds = (1, 2) if size(suite) == "quick" else (1, 2, 3, 4)
+    bodies = (2,) if size(suite) == "quick" else (1, 2, 4)
     jobs = []
     for a in bodies:
         # fibers: two half-orbits at mid-gap, so that the run averages every fiber over
@@ -522,29 +533,51 @@ def _dynamic_band_jobs(suite: str, coeffs: dict[int, dict[str, Any]]) -> list[di
     return jobs
 
 
+#: smallest credible error bar of a run-averaged η_r (absolute), fixed in advance: block
+#: averaging of ≤ 25 strain units of a signal with a correlation time ~1 strain rests on a
+#: few dozen blocks and underestimates σ for short runs; below 1e-3 a quoted σ is not
+#: believed (the Ewald and lubrication errors of one solve are ~1e-6 and do not set it)
+ETA_SIGMA_FLOOR = 1e-3
+
+
 def _rise_metric(label: str, lo: dict[str, Any], hi: dict[str, Any]) -> Metric:
-    d = hi["eta"] - lo["eta"]
-    s = math.hypot(hi["eta_err"], lo["eta_err"])
-    z = d / s if s > 0 else math.inf
-    return Metric(
-        f"{label}: −z of η_r(φ={hi['phi']:g}) − η_r(φ={lo['phi']:g})", -z, -2.0, 0.0,
-        bound=True,
-        reason=f"the paper: η_r rises with φ. Rise {d:.4g} ± {s:.2g} in units of its error "
-        "bar, negated: passes when the rise is at least 2σ (≈ 97.7 % one-sided), so a flat "
-        "or falling η_r fails")
+    return difference_check(
+        f"{label}: η_r(φ={hi['phi']:g}) − η_r(φ={lo['phi']:g})", hi["eta"] - lo["eta"],
+        math.hypot(hi["eta_err"], lo["eta_err"]),
+        min(hi["n_independent"], lo["n_independent"]), floor=ETA_SIGMA_FLOOR,
+        reason="the paper (Fig 10): η_r rises with φ; a flat or falling η_r, or an unusable "
+        "error bar, fails.")
 
 
 def _above_metric(label: str, fib: dict[str, Any], sph: dict[str, Any], check: bool,
                   why: str) -> Metric:
-    d = fib["eta"] - sph["eta"]
-    s = math.hypot(fib["eta_err"], sph["eta_err"])
-    z = d / s if s > 0 else math.inf
-    verdict = "agrees" if z >= 2.0 else ("disagrees" if z <= -2.0 else "undecided (< 2σ)")
-    return Metric(
-        f"{label} φ={fib['phi']:g}: −z of η_r(fiber) − η_r(spheres)", -z, -2.0,
-        0.0 if check else None, bound=True,
-        reason=f"{why} Difference {d:.4g} ± {s:.2g}; our result {verdict} with the paper "
-        "(fibers above spheres)")
+    return difference_check(
+        f"{label} φ={fib['phi']:g}: η_r(fiber) − η_r(spheres)", fib["eta"] - sph["eta"],
+        math.hypot(fib["eta_err"], sph["eta_err"]),
+        min(fib["n_independent"], sph["n_independent"]), floor=ETA_SIGMA_FLOOR,
+        reason=f"{why} The paper: fibers above spheres (Fig 10).", check=check)
+
+
+#: relative tolerance of a dilute limit against the single body, fixed in advance: the
+#: weighted line through φ ≤ 0.02 removes the O(φ²) pair term to first order; the pair
+#: coefficient (~ the single-body one, Batchelor & Green 1972) times φ ≤ 0.02 leaves at
+#: most ~2 % of curvature, and the z-images of a body at mid-gap change it by < 1 %
+DILUTE_REL_TOL = 0.03
+
+
+def _dilute_metric(name: str, k0: float, err: float, n_independent: int, ref: float,
+                   reason: str) -> Metric:
+    """A dilute-limit intercept against the single body: within max(2σ, 3 %), and only
+    with a usable error bar (:func:`benchmarks.stats.error_bar_problem`)."""
+    problem = error_bar_problem(err, n_independent)
+    if not problem and 2.0 * err / abs(ref) > 0.2:
+        problem = "error bar too large to decide (2σ > 20 % of the reference)"
+    tol = max(2.0 * err / abs(ref), DILUTE_REL_TOL) if not problem else 0.0
+    return Metric(name, math.nan if problem else k0, ref, tol,
+                  reason=f"{reason} Tolerance max(2σ, {DILUTE_REL_TOL:.0%}): the σ of the "
+                  f"intercept with a floor fixed in advance (DILUTE_REL_TOL); σ = {err:.2g} "
+                  f"from {n_independent} independent samples (≥ {MIN_INDEPENDENT} needed)"
+                  + (f"; UNUSABLE: {problem}" if problem else ""))
 
 
 def _uniform_gap_average(prof: dict[str, Any], gap: float) -> float:
@@ -630,14 +663,14 @@ def suspension_consistency(ctx: RunContext) -> CaseResult:
         sb = static[a]
         ref = coeffs[a]["k_uniform"]
         pts = ", ".join(f"{p['k']:.4f} ± {p['err']:.2g}" for p in sb["points"])
-        metrics.append(Metric(
-            f"{_label(a)}, fresh band configurations: (η_r − 1)/φ at φ → 0", sb["k0"], ref,
-            2.0 * sb["k0_err"] / abs(ref),
-            reason=f"the dilute limit is a sum of single bodies: one "
+        metrics.append(_dilute_metric(
+            f"{_label(a)}, fresh band configurations: (η_r − 1)/φ at φ → 0", sb["k0"],
+            sb["k0_err"], len(seeds), ref,
+            f"the dilute limit is a sum of single bodies: one "
             f"{'sphere at mid-gap' if a == 1 else 'fiber at mid-gap averaged over uniform θ'}"
             f" in this cell gives {ref:.4f}. Weighted line through φ = "
             f"{', '.join(f'{p:g}' for p in BAND_PHIS)} ({pts}; {len(seeds)} seeds each, "
-            "bodies ≥ 10a from the planes, no repulsion); tolerance 2σ of the intercept"))
+            "bodies ≥ 10a from the planes, no repulsion)."))
     # -- sheared dilute band suspensions
     jobs = _dynamic_band_jobs(ctx.suite, coeffs)
     if full:  # the 1/Lz scaling: the study's φ = 0.1 spheres at twice the depth
@@ -669,18 +702,17 @@ def suspension_consistency(ctx: RunContext) -> CaseResult:
                 "φ and the line is not the dilute slope — the checked dilute limit is the "
                 "fresh-configuration one above"))
         else:
-            metrics.append(Metric(
-                f"{_label(a)}, sheared band over whole orbits: (η_r − 1)/φ at φ → 0", k0, ref,
-                2.0 * e0 / abs(ref),
-                reason=f"a dilute monolayer's fibers all follow the single fiber's Jeffery "
+            metrics.append(_dilute_metric(
+                f"{_label(a)}, sheared band over whole orbits: (η_r − 1)/φ at φ → 0", k0, e0,
+                int(sum(r["eta_n_blocks"] for r in band if r["a_r"] == a)), ref,
+                f"a dilute monolayer's fibers all follow the single fiber's Jeffery "
                 f"orbit, so the time average over whole orbits is its orbit average "
-                f"({ref:.4f}, mid-gap). {txt}, runs of two half-orbits, no transient cut; "
-                "tolerance 2σ of the line's intercept"))
+                f"({ref:.4f}, mid-gap). {txt}, runs of two half-orbits, no transient cut."))
     # -- the whole-gap study at its lowest φ against the uniform-in-y single sphere
     st = study(ctx.suite, ctx)
     pts_by = {(p["a_r"], p["phi"]): p for p in st["points"]}
     phis = sorted(st["phis"])
-    scell = CELLS[ctx.suite]
+    scell = CELLS[size(ctx.suite)]
     prof_s = single_sphere_profile(scell, np.concatenate([
         np.linspace(1.05, 5.0, 9), np.linspace(5.5, 0.5 * scell["gap"], 6)]))
     k_avg_s = _uniform_gap_average(prof_s, scell["gap"])
@@ -714,16 +746,15 @@ def suspension_consistency(ctx: RunContext) -> CaseResult:
     # from the walls), information over the whole gap, where it does not
     for a in (2, 4):
         f, sp = static[a], static[1]
-        d = f["k0"] - sp["k0"]
-        e = math.hypot(f["k0_err"], sp["k0_err"])
-        metrics.append(Metric(
-            f"a_r={a}, dilute, ≥ 10a from the walls: −z of k(fiber) − k(spheres)", -d / e,
-            -2.0, 0.0, bound=True,
+        metrics.append(difference_check(
+            f"a_r={a}, dilute, ≥ 10a from the walls: k(fiber) − k(spheres)",
+            f["k0"] - sp["k0"], math.hypot(f["k0_err"], sp["k0_err"]), len(seeds),
+            floor=DILUTE_REL_TOL * abs(sp["k0"]),
             reason=f"the paper's 'fibers above spheres at low φ', where this model predicts "
             f"it: one fiber at mid-gap raises η_r by {coeffs[a]['k'] / k_mid:.2f}× (orbit) / "
             f"{coeffs[a]['k_uniform'] / k_mid:.2f}× (uniform θ) a sphere's per sphere "
-            f"volume. The fresh band suspensions' dilute limits (above) differ by {d:.4f} ± "
-            f"{e:.2g}; negated z, passes at ≥ 2σ (one-sided)"))
+            f"volume; compared on the fresh band suspensions' dilute limits (above); σ floor "
+            f"{DILUTE_REL_TOL:.0%} of the sphere coefficient (the line's residual pair term)."))
     k_gap = {a: whole_gap_coefficient(scell, a) for a in BODIES}
     gap_txt = ", ".join(f"{_label(a)} {k_gap[a]:.3f}" for a in BODIES)
     for a in (2, 4):

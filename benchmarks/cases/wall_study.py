@@ -28,6 +28,7 @@ import numpy as np
 from scipy.integrate import trapezoid
 
 import sd
+from benchmarks.cases.wall_claims import claim_metrics, evaluate
 from benchmarks.registry import CaseResult, Metric, RunContext, register
 from reference import jeffery
 
@@ -107,6 +108,12 @@ def run_fiber(a_r: int, L2l: float, dt_gamma: float = 0.1, spacing: float = 2.0,
     }
 
 
+def _claims_table(rows: list[dict[str, Any]], cell: str) -> list[dict[str, Any]]:
+    """The decided claims as rows for the report (the checks are the claim metrics)."""
+    return [{"claim_id": cid, "cell": cell, "a_r": a, "found": found, "detail": detail}
+            for cid, a, found, detail in evaluate(rows, cell)]
+
+
 def _run_one(args: tuple) -> dict[str, Any]:
     return run_fiber(*args)
 
@@ -134,70 +141,9 @@ def run_many(jobs: list[tuple], workers: int) -> list[dict[str, Any]]:
                 os.environ[k] = v
 
 
-def _claims(rows: list[dict[str, Any]]) -> list[dict[str, str]]:
-    """The paper's claims, point by point, against these runs."""
-    out = []
-
-    def add(claim: str, found: str, agree: bool | None) -> None:
-        out.append({"paper": claim, "found": found,
-                    "agree": {True: "yes", False: "no", None: "n/a"}[agree]})
-
-    by = {(r["a_r"], r["L2l"]): r for r in rows}
-    for a in sorted({r["a_r"] for r in rows}):
-        near = [by[(a, p)] for p in POSITIONS if (a, p) in by and p < 1.0]
-        far = [by[(a, p)] for p in POSITIONS if (a, p) in by and p >= 2.5]
-        if near and far:
-            tn = max(r["T_over_unbounded"] for r in near)
-            tf = far[0]["T_over_unbounded"]
-            add(f"a_r={a}: the period rises above Jeffery for L/2l < 1 and approaches it by "
-                "L/2l ≈ 2.5 (Fig 4)",
-                f"T·γ̇_cell/T_unbounded: {tn:.3f} (L/2l < 1) vs {tf:.3f} (L/2l = "
-                f"{far[0]['L2l']:g})", tn > tf and abs(tf - 1.0) < 0.05)
-        if near:
-            r = near[0]
-            add(f"a_r={a}: the centroid pole-vaults near the wall (Fig 5)",
-                f"y amplitude {r['amplitude']:.3f}a at L/2l = {r['L2l']:g}"
-                + (f" vs {far[0]['amplitude']:.3f}a far" if far else ""),
-                r["amplitude"] > (far[0]["amplitude"] if far else 0.0))
-            # a fore-aft symmetric fiber's η_r(θ) has mirror extrema at θ and 180° − θ:
-            # compare the folded angle, as for T_z
-            eta_fold = min(r["eta_angle"], 180.0 - r["eta_angle"])
-            if r.get("fy_max") is None:  # plane walls: no lift or torque on infinite planes
-                add(f"a_r={a}: viscosity largest near 45°, least at 0° and 90° (Fig 8a)",
-                    f"η_r largest at θ = {r['eta_angle']:.0f}° (folded {eta_fold:.0f}°), "
-                    f"least at {r['eta_min_angle']:.0f}°", abs(eta_fold - 45.0) < 15.0)
-                continue
-            f0, f90 = r["fy_at_0_90"]
-            add(f"a_r={a}: F_y least at θ = 0° and 90°, largest near θ ≈ 60° (Fig 6)",
-                f"max F_y = {r['fy_max']:.3g} at θ = {r['fy_angle']:.0f}°, min "
-                f"{r['fy_min']:.3g} at {r['fy_min_angle']:.0f}°; F_y(0°) = {f0:.2g}, "
-                f"F_y(90°) = {f90:.2g} (L/2l = {r['L2l']:g})",
-                abs(r["fy_angle"] - 60.0) < 15.0
-                and max(abs(f0), abs(f90)) < 0.2 * abs(r["fy_max"]))
-            # the fore-aft symmetric fiber has mirror extrema at θ and 180° − θ of nearly
-            # equal size: compare the folded angle min(θ, 180° − θ)
-            tz_fold = min(r["tz_angle"], 180.0 - r["tz_angle"])
-            add(f"a_r={a}: T_z extremal near 45° (Fig 7)",
-                f"|T_z| largest at θ = {r['tz_angle']:.0f}° (folded {tz_fold:.0f}°)",
-                abs(tz_fold - 45.0) < 15.0)
-            add(f"a_r={a}: viscosity largest near 45°, least at 0° and 90° (Fig 8a)",
-                f"η_r largest at θ = {r['eta_angle']:.0f}° (folded {eta_fold:.0f}°), least at "
-                f"{r['eta_min_angle']:.0f}°", abs(eta_fold - 45.0) < 15.0)
-    ars = sorted({r["a_r"] for r in rows})
-    if len(ars) > 1:
-        p = 0.75
-        fy = [(a, abs(by[(a, p)]["fy_max"])) for a in ars
-              if (a, p) in by and by[(a, p)].get("fy_max") is not None]
-        if len(fy) > 1:
-            inc = all(fy[i][1] < fy[i + 1][1] for i in range(len(fy) - 1))
-            add("larger a_r gives larger F_y at the same L/2l (Fig 6)",
-                ", ".join(f"a_r={a}: {v:.3g}" for a, v in fy) + " (L/2l = 0.75)", inc)
-    return out
-
-
 @register(
     "wall_study",
-    suite="quick",
+    suite="standard",
     solver="sd wall cell (H = 40, default Lz and fluid layer), one lubricated fiber, RK4",
     reference="Jeffery + Harris-Pitman (paper eq 11); unbounded SD at the cell's measured "
     "shear rate; the paper's claims (Figs 3-8a)",
@@ -224,10 +170,12 @@ def wall_study(ctx: RunContext) -> CaseResult:
                    "(the bumpy wall slips; see T·γ̇_cell)"),
             Metric(f"{tag}: T·γ̇_cell/T_unbounded", r["T_over_unbounded"], 1.0,
                    0.02 if r["L2l_actual"] >= 2.5 else None,
-                   reason="far from the walls (L/2l = 5, 20a from the far wall) the fiber "
-                   "turns as in unbounded shear at the cell's shear rate: 2 % allows the "
-                   "measured wall effect at H = 40 (wall_fiber_far: ≤ 1 %) and the shear "
-                   "rate's variation across the fiber" if r["L2l_actual"] >= 2.5 else
+                   kind="consistency" if r["L2l_actual"] >= 2.5 else "value",
+                   reason="consistency check (sd against sd's unbounded period): far from "
+                   "the walls (≥ 2.5 fiber lengths) the fiber turns as in unbounded shear at "
+                   "the cell's shear rate; 2 % = the wall effect allowed at H = 40 "
+                   "(wall_fiber_far: ≤ 1 %) plus the shear rate's variation across the "
+                   "fiber" if r["L2l_actual"] >= 2.5 else
                    "information: the wall effect (paper Fig 4)"),
             Metric(f"{tag}: pole-vault amplitude [a]", r["amplitude"], 0.0, None,
                    absolute=True, reason="information (paper Fig 5)"),
@@ -240,12 +188,12 @@ def wall_study(ctx: RunContext) -> CaseResult:
                    reason="information (paper Fig 8a); stresslet estimate "
                    f"{r['eta_stresslet_mean']:.5f}"),
         ]
-    claims = _claims(rows)
+    metrics += claim_metrics(rows, "rows")
     return CaseResult(
         metrics=metrics,
         params={"gap": GAP, "a_r": list(ars), "positions": list(pos), "dt_gamma": 0.1,
                 "periods": periods, "far": "L/2l = 5 is capped at mid-gap (L = H/2)"},
-        data={"runs": rows, "claims": claims},
+        data={"runs": rows, "claims": _claims_table(rows, "rows")},
     )
 
 
@@ -351,7 +299,7 @@ def wall_study_fem(ctx: RunContext) -> CaseResult:
 
 @register(
     "wall_models",
-    suite="quick",
+    suite="standard",
     solver="sd, one lubricated fiber between the paper's row walls and between smooth "
     "planes (sd.Walls(model='plane'): RPB far field + exact sphere-plane near field)",
     reference="unbounded SD period at the cell's shear rate (far from the walls); otherwise "
@@ -396,8 +344,9 @@ def wall_models(ctx: RunContext) -> CaseResult:
             far = rp["L2l_actual"] >= 2.5
             metrics.append(Metric(
                 f"{tag}: plane T·γ̇/T_unbounded", rp["T_over_unbounded"], 1.0,
-                0.02 if far else None,
-                reason="far from the planes (≥ 2.5 fiber lengths from each) the fiber turns "
+                0.02 if far else None, kind="consistency" if far else "value",
+                reason="consistency check (sd against sd): far from the planes (≥ 2.5 fiber "
+                "lengths from each) the fiber turns "
                 "as in unbounded shear: 2 %, as for the row walls (wall_study)" if far else
                 "information: the smooth-wall effect on the period"))
             metrics.append(Metric(
@@ -413,7 +362,9 @@ def wall_models(ctx: RunContext) -> CaseResult:
                 None, absolute=True,
                 reason=f"information: rows {rs['eta_mean']:.5f}, plane {rp['eta_mean']:.5f} "
                 "(nominal area Lx·Lz = 80·8 per fiber in both)"))
-    claims = {m: _claims([r for r in rows if r["model"] == m]) for m in ("spheres", "plane")}
+    metrics += claim_metrics([r for r in rows if r["model"] == "plane"], "planes")
+    claims = {m: _claims_table([r for r in rows if r["model"] == m], c)
+              for m, c in (("spheres", "rows"), ("plane", "planes"))}
     return CaseResult(
         metrics=metrics,
         params={"gap": GAP, "a_r": list(ars), "positions": list(pos), "dt_gamma": 0.1,

@@ -213,7 +213,14 @@ def gcb_free_sphere() -> dict[str, np.ndarray]:
     description="Force- and torque-free sphere near the lower wall: U/(γh), Ω/γ against GCB.",
 )
 def free_sphere_wall(ctx: RunContext) -> CaseResult:
-    """Deviation from GCB with h/a, for the default cell and other spacings / Lz."""
+    """Deviation from GCB with h/a, near the lower and the upper wall, for the default
+    cell and other spacings / Lz.
+
+    The upper wall is the lower one under the cell's point symmetry (x, y) → (−x, H − y):
+    a sphere at y = H − h moves relative to the upper wall (+U) at −(U − u_x) = the lower
+    case's (u_x + U), and Ω_z is unchanged.  Checking it exercises the upper plane's
+    columns (frame map, signs), which a lower-wall-only check cannot see.
+    """
     ref = gcb_free_sphere()
     cells = {"default": sd.Walls(), "Lz=2.5": sd.Walls(depth=2.5), "Lz=16": sd.Walls(depth=16.0),
              "spacing=2.5": sd.Walls(spacing=2.5)}
@@ -221,28 +228,36 @@ def free_sphere_wall(ctx: RunContext) -> CaseResult:
         cells = {k: cells[k] for k in ("default", "Lz=16")}
     out = {}
     metrics = []
+    reason_check = ("inside the inner cut-off the sphere feels the exact plane wall: checks "
+                    "the double-counting plumbing (R_ss, u_bg, Couette terms) and "
+                    "sd.sphere_plane; 2e-3 = the table's 4-5 printed digits on U, Ω solved "
+                    "from 6 entries")
     for name, w in cells.items():
         g = w.shear_rate
-        res = []
-        for h in ref["h"]:
-            u, om = _probe(w, float(h), x=0.5 * w.length + 0.5 * w.spacing)
-            res.append(((u + w.speed) / (g * h), om / g))
-        res = np.array(res)
-        out[name] = {"U": res[:, 0].tolist(), "Omega": res[:, 1].tolist()}
-        for i, h in enumerate(ref["h"]):
-            near = h - 1.0 <= 2.0  # inside WALL_INNER: the exact correction acts fully
-            check = near and name == "default"
-            for q, col in (("U/(γh)", 0), ("Ω/γ", 1)):
-                refv = ref["U" if col == 0 else "Omega"][i]
-                metrics.append(Metric(
-                    f"{name} h={h:.4g} {q}", float(res[i, col]), float(refv),
-                    2e-3 if check else None,
-                    reason="inside the inner cut-off the sphere feels the exact plane wall: "
-                    "checks the double-counting plumbing (R_ss, u_bg, Couette terms) and "
-                    "sd.sphere_plane; 2e-3 = the table's 4-5 printed digits on U, Ω solved "
-                    "from 6 entries" if check else
-                    "information: beyond δ = 2 the bumpy wall's far field (slip) decides"))
-    return CaseResult(metrics=metrics, params={"cells": list(cells)},
+        x0 = 0.5 * w.length + 0.5 * w.spacing
+        for wall in ("lower", "upper"):
+            res = []
+            for h in ref["h"]:
+                if wall == "lower":
+                    u, om = _probe(w, float(h), x=x0)
+                    res.append(((u + w.speed) / (g * h), om / g))
+                else:
+                    u, om = _probe(w, w.gap - float(h), x=x0)
+                    res.append(((w.speed - u) / (g * h), om / g))
+            res = np.array(res)
+            key = name if wall == "lower" else f"{name} upper"
+            out[key] = {"U": res[:, 0].tolist(), "Omega": res[:, 1].tolist()}
+            for i, h in enumerate(ref["h"]):
+                near = h - 1.0 <= 2.0  # inside WALL_INNER: the exact correction acts fully
+                check = near and name == "default"
+                for q, col in (("U/(γh)", 0), ("Ω/γ", 1)):
+                    refv = ref["U" if col == 0 else "Omega"][i]
+                    metrics.append(Metric(
+                        f"{name} {wall} h={h:.4g} {q}", float(res[i, col]), float(refv),
+                        2e-3 if check else None,
+                        reason=reason_check if check else
+                        "information: beyond δ = 2 the bumpy wall's far field (slip) decides"))
+    return CaseResult(metrics=metrics, params={"cells": list(cells), "walls": ["lower", "upper"]},
                       data={"h": ref["h"].tolist(), "gcb_U": ref["U"].tolist(),
                             "gcb_Omega": ref["Omega"].tolist(), "sd": out})
 
@@ -376,21 +391,42 @@ def wall_convergence(ctx: RunContext) -> CaseResult:
                 ctx.progress(f"{name} = {v}, L/2l = {L2l}: γ̇T = {res['T']:.5f}")
             st["T"][str(L2l)] = Ts
             e2 = abs(Ts[1] - Ts[2])
-            order = math.log(abs(Ts[0] - Ts[1]) / e2) / math.log(values[0] / values[1]) \
-                if name == "dt" and e2 > 0 and abs(Ts[0] - Ts[1]) > 0 else None
             metrics.append(Metric(
                 f"{name}: γ̇T change coarsest→finest, L/2l={L2l}", Ts[0], Ts[2], None,
                 reason=f"information: convergence in {name} (finest = reference); "
                 f"middle→finest {e2 / abs(Ts[2]):.1e} relative"))
-            if order is not None:
-                metrics.append(Metric(
-                    f"dt: observed order, L/2l={L2l}", order, 4.0, None, absolute=True,
-                    reason="information: RK4 is fourth order in the phase; the period of a "
-                    "periodic orbit can converge faster (cf. Euler's order 2 on the period, "
-                    "timestep_convergence)"))
+            if name == "dt":
+                metrics += dt_convergence_checks(Ts, values, f"L/2l={L2l}")
         studies[name] = st
     return CaseResult(metrics=metrics, params={"a_r": n, "base": base, "positions": positions},
                       data={"studies": studies})
+
+
+def dt_convergence_checks(Ts: list[float], dts: list[float], tag: str) -> list[Metric]:
+    """Observed order of the RK4 period in Δt and its Richardson error at the finest Δt.
+
+    ``Ts`` at ``dts`` (halving).  The order must lie in [3, 6]: RK4 is fourth order in the
+    phase, and the period of a periodic orbit may converge one order faster through error
+    cancellation over the orbit (Euler's period converges at order 2, timestep_convergence);
+    an order outside the band means the integrator or the step control is not what it
+    claims.  The Richardson estimate |T(Δt) − T(Δt/2)| / (2^p − 1) at the finest Δt must be
+    ≤ 1e-4 relative: an order of magnitude below the smallest period change the wall study
+    reports (0.3 % at L/2l = 2.5), fixed by that purpose.  A NaN order (a zero difference,
+    or a non-monotone sequence) fails.
+    """
+    d1, d2 = abs(Ts[0] - Ts[1]), abs(Ts[1] - Ts[2])
+    ratio = dts[0] / dts[1]
+    order = math.log(d1 / d2) / math.log(ratio) if d1 > 0 and d2 > 0 else math.nan
+    est = d2 / (ratio ** order - 1.0) / abs(Ts[2]) if math.isfinite(order) else math.nan
+    return [
+        Metric(f"dt: observed order, {tag}", order, 4.5, 1.5, absolute=True,
+               reason="RK4: order 4 in the phase, up to 5 on the period of a periodic orbit; "
+               "band [3, 6] (see dt_convergence_checks)"),
+        Metric(f"dt: Richardson error of γ̇T at Δtγ̇ = {dts[2]:g}, {tag}", est, 0.0, 1e-4,
+               absolute=True,
+               reason="relative; ≤ 1e-4, a tenth of the smallest period effect the wall "
+               "study reports (see dt_convergence_checks)"),
+    ]
 
 
 @register(
