@@ -445,11 +445,12 @@ class System:
     def force_unit(self) -> float:
         """6πμa·U_ref in solver units, the unit of ``Repulsion.F0`` (the paper scales forces
         by 6πηaU): U_ref is the wall speed U in the wall cell, γ̇a in unbounded shear and
-        above a single plane, and 1 (6πμa² per time unit) with no flow (a periodic box)."""
+        above a single plane, and 1 (6πμa² per time unit) with no flow (a periodic box, or
+        walls / a plane at rest: a repulsion must not vanish with the shear)."""
         if isinstance(self.walls, PlaneWall):
-            return 6.0 * math.pi * self.walls.shear_rate
+            return 6.0 * math.pi * (self.walls.shear_rate if self.walls.shear_rate > 0 else 1.0)
         if self.walls is not None:
-            return 6.0 * math.pi * self.walls.speed
+            return 6.0 * math.pi * (self.walls.speed if self.walls.speed > 0 else 1.0)
         return 6.0 * math.pi * (self.flow.rate if self.flow.rate > 0 else 1.0)
 
     def loads(self, centers: np.ndarray, angles: np.ndarray, t: float = 0.0,

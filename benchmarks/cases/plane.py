@@ -23,6 +23,7 @@ import numpy as np
 
 import sd
 from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
+from sd.plane import PLANE_INNER
 from sd.solver import solve_configuration
 
 #: heights h/a of the single-sphere checks (the issue's range)
@@ -61,6 +62,24 @@ def sd_sphere_plane(h: float, lubrication: bool = True) -> dict[str, float]:
             "Omega_shear": float(st_s.sphere_omega[0])}
 
 
+#: Tolerance of a lone sphere's motion for gaps δ ≤ PLANE_INNER, where sd applies the full
+#: exact sphere-plane resistance: its (U, Ω, e3) rows are then sd.sphere_plane's spline
+#: table, built to ≤ 1e-6 from a bispherical solver converged to 1e-8 (sd/sphere_plane.py);
+#: 1e-4 leaves two orders for the solve's round-off and is thirty times tighter than the
+#: 0.3 % a wrong coefficient (Ts × 1.003) makes.
+NEAR_TOL = 1e-4
+NEAR_REASON = ("δ ≤ PLANE_INNER: the exact sphere-plane table acts fully, so this checks the "
+               "double-counting rule, the frame map and sd.sphere_plane against the "
+               "independent bispherical solution; 1e-4 = table accuracy 1e-6 plus two orders "
+               "for round-off (NEAR_TOL)")
+#: Beyond PLANE_INNER the tapered correction fades and the Rotne-Prager-Blake far field
+#: decides; its error is the first reflection it lacks, O((a/h)^4) ≤ (1/7.5)^4 = 3.2e-4
+#: here, times coefficients of order one: 1e-3.
+FAR_TOL = 1e-3
+FAR_REASON = ("δ > PLANE_INNER: RPB far field with the tapered correction; its truncation "
+              "O((a/h)^4) ≤ 3.2e-4 at h ≥ 7.5 times O(1) coefficients (FAR_TOL)")
+
+
 @register(
     "plane_sphere_wall",
     suite="quick",
@@ -78,14 +97,11 @@ def plane_sphere_wall(ctx: RunContext) -> CaseResult:
         lub = sd_sphere_plane(h, True)
         far = sd_sphere_plane(h, False)
         rows.append({"h": h, "exact": ex, "sd": lub, "rpb": far})
+        near = h - 1.0 <= PLANE_INNER
         for key in ("lambda", "U_F", "U_shear", "Omega_shear"):
             metrics.append(Metric(
-                f"h={h:g} {key}", lub[key], ex[key], 0.01,
-                reason="issue: within 1 %; with the exact sphere-plane resistance inside "
-                "δ = 4 a lone sphere sees the exact plane in the (U, Ω, e3) rows, so this "
-                "checks the double-counting rule, the frame map and sd.sphere_plane against "
-                "the independent bispherical solution; beyond δ = 4 the RPB far field "
-                "(error O((a/h)^4)) decides"))
+                f"h={h:g} {key}", lub[key], ex[key], NEAR_TOL if near else FAR_TOL,
+                reason=(NEAR_REASON if near else FAR_REASON)))
         metrics.append(Metric(
             f"h={h:g} Ω_F (rotation under F_x)", lub["Omega_F"], ex["Omega_F"], None,
             reason="information: the coupling vanishes far away (relative error meaningless "

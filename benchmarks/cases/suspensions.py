@@ -326,7 +326,7 @@ def study(suite: str, ctx: RunContext | None = None) -> dict[str, Any]:
                 "order": None if a == 1 else float(np.mean([r["order"] for r in rr])),
                 "eta_early": float(np.mean([r["eta_early"] for r in rr])),
             })
-    out = {"runs": runs, "points": points, "wall_s": time.perf_counter() - t0,
+    out = {"runs": runs, "points": points, "wall_s": time.perf_counter() - t0, "size": suite,
            "cell": CELLS[suite], **{k: v for k, v in STUDY[suite].items() if k != "seeds"},
            "seeds": {str(k): list(v) for k, v in STUDY[suite]["seeds"].items()}}
     _STUDY_CACHE[suite] = out
@@ -359,6 +359,121 @@ def _common_params(suite: str) -> dict[str, Any]:
 
 
 # ---------------------------------------------------------------------------------------
+# The paper's suspension claims (Figs 9-10) as checks of their recorded outcome
+# ---------------------------------------------------------------------------------------
+
+#: Decision rules, fixed before any run from the paper's words (section 3.3):
+#: "rises" / "above" — the difference is positive at z ≥ 2 (difference_check's rule) at
+#: every pair of neighbouring fractions / every fraction; "φ first, a_r second" — the rise
+#: of η_r from the lowest to the highest φ exceeds the largest spread between bodies at
+#: one φ; "a_r effect diminishes" — the spread between bodies, relative to η_r − 1, is
+#: smaller at the highest φ than at the lowest; "starts higher" — the fibers' η_r over
+#: the first 2 strain units (or the first quarter of the run) exceeds the steady mean by
+#: more than 2 σ at the highest φ; "variance grows" — var(η_r) at the highest φ over the
+#: lowest > 1 for every body, and a_r = 4 above a_r = 2 at the highest φ.
+CLAIM_Z = 2.0
+
+#: (claim id, suite size) → (recorded outcome, why): measured by the runs of the named
+#: suite size (``size(suite)``); a change of outcome fails the run and is re-argued in
+#: the commit that changes it.
+RECORDED: dict[tuple[str, str], tuple[str, str]] = {}
+
+
+def _significant(d: float, sigma: float, n: int) -> bool | None:
+    """d > 0 at z ≥ CLAIM_Z with a usable error bar; None when the error bar is unusable."""
+    if error_bar_problem(sigma, n):
+        return None
+    return d >= CLAIM_Z * max(sigma, ETA_SIGMA_FLOOR)
+
+
+def _claim(claim_id: str, st: dict[str, Any], found: str, detail: str) -> Metric:
+    from benchmarks.registry import claim_metric
+
+    key = (claim_id, st["size"])
+    if key not in RECORDED:
+        m = claim_metric(claim_id, "rows", found, "not tested",
+                         "no outcome recorded for this suite size yet (information)",
+                         detail=detail, label=f"{st['size']} study")
+        m.tolerance = None
+        return m
+    recorded, why = RECORDED[key]
+    return claim_metric(claim_id, "rows", found, recorded, why, detail=detail,
+                        label=f"{st['size']} study")
+
+
+def _outcome(flags: list[bool | None]) -> str:
+    if any(f is None for f in flags):
+        return "not tested"
+    if all(flags):
+        return "reproduced"
+    return "partly reproduced" if any(flags) else "not reproduced"
+
+
+def fraction_claims(st: dict[str, Any]) -> list[Metric]:
+    """eta-rises-phi, fibers-above-spheres, phi-primary, ar-fades on the study's points."""
+    pts = {(p["a_r"], p["phi"]): p for p in st["points"]}
+    phis = sorted(st["phis"])
+
+    def diff(a: dict[str, Any], b: dict[str, Any]) -> bool | None:
+        return _significant(a["eta"] - b["eta"], math.hypot(a["eta_err"], b["eta_err"]),
+                            min(a["n_independent"], b["n_independent"]))
+
+    rises = [diff(pts[(a, hi)], pts[(a, lo)]) for a in BODIES
+             for lo, hi in zip(phis[:-1], phis[1:], strict=True)]
+    above = [diff(pts[(a, phi)], pts[(1, phi)]) for a in BODIES[1:] for phi in phis]
+    spread = {phi: max(pts[(a, phi)]["eta"] for a in BODIES)
+              - min(pts[(a, phi)]["eta"] for a in BODIES) for phi in phis}
+    rise = min(pts[(a, phis[-1])]["eta"] - pts[(a, phis[0])]["eta"] for a in BODIES)
+    excess = {phi: max(abs(pts[(a, phi)]["eta"] - 1.0) for a in BODIES) for phi in phis}
+    rel = {phi: spread[phi] / excess[phi] if excess[phi] > 0 else math.nan for phi in phis}
+    table = "; ".join(f"φ={phi:g}: " + ", ".join(
+        f"{_label(a)} {pts[(a, phi)]['eta']:.4f}±{pts[(a, phi)]['eta_err']:.2g}"
+        for a in BODIES) for phi in phis)
+    return [
+        _claim("eta-rises-phi", st, _outcome(rises), f"{table}"),
+        _claim("fibers-above-spheres", st, _outcome(above), f"{table}"),
+        _claim("phi-primary", st, "reproduced" if rise > max(spread.values())
+               else "not reproduced",
+               f"smallest rise {rise:.4f} vs largest spread between bodies "
+               f"{max(spread.values()):.4f}"),
+        _claim("ar-fades", st, "reproduced" if rel[phis[-1]] < rel[phis[0]]
+               else "not reproduced",
+               "spread / (η_r − 1): " + ", ".join(f"φ={phi:g} {rel[phi]:.3f}" for phi in phis)),
+    ]
+
+
+def time_claims(st: dict[str, Any]) -> list[Metric]:
+    """start-high, variance-phi, periodicity-lost on the study's runs."""
+    pts = {(p["a_r"], p["phi"]): p for p in st["points"]}
+    phis = sorted(st["phis"])
+    hi = phis[-1]
+    start = [_significant(pts[(a, hi)]["eta_early"] - pts[(a, hi)]["eta"],
+                          pts[(a, hi)]["eta_err"], pts[(a, hi)]["n_independent"])
+             for a in BODIES[1:]]
+    var = {k: p["eta_var"] for k, p in pts.items()}
+    grows = [var[(a, hi)] > var[(a, phis[0])] for a in BODIES] + [var[(4, hi)] > var[(2, hi)]]
+    half = {a: 0.5 * jhp_strain_period(a) for a in BODIES[1:]}
+    return [
+        _claim("start-high", st, _outcome(start), ", ".join(
+            f"{_label(a)} φ={hi:g}: early {pts[(a, hi)]['eta_early']:.4f} vs steady "
+            f"{pts[(a, hi)]['eta']:.4f} ± {pts[(a, hi)]['eta_err']:.2g}" for a in BODIES[1:])),
+        _claim("variance-phi", st, _outcome(grows), ", ".join(
+            f"{k[0] if k[0] > 1 else 'sph'}/{k[1]:g}: {v:.3g}" for k, v in sorted(var.items()))),
+        _claim("periodicity-lost", st, "not tested",
+               f"runs of {st['strain']:g} strain hold fewer than two half-periods of the "
+               "fibers' orbit (" + ", ".join(f"{_label(a)} {v:.1f}" for a, v in half.items())
+               + " strain units), too few to tell a periodic η_r(t) from a random one"),
+    ]
+
+
+def jhp_strain_period(a_r: int) -> float:
+    """γ̇T of Jeffery's orbit with Harris & Pitman's r_e = 1.14 a_r^0.844 (reference)."""
+    from reference import jeffery
+
+    return float(jeffery.period(jeffery.harris_pitman(a_r), 1.0))
+
+
+# ---------------------------------------------------------------------------------------
 # Cases
 # ---------------------------------------------------------------------------------------
 
@@ -386,6 +501,17 @@ def suspension_viscosity_time(ctx: RunContext) -> CaseResult:
             f"transient cut at γ̇t = {r['cut_strain']:.3g}, correlation time "
             f"{r['eta_tau_strain']:.2g} strain; stresslet estimate {r['eta_s_mean']:.4f} ± "
             f"{r['eta_s_sem']:.2g}; {r['retries']} step retries"))
+        metrics.append(difference_check(
+            f"{tag}: η_r − 1 (wall force)", r["eta_mean"] - 1.0, r["eta_sem"],
+            r["eta_n_blocks"], floor=ETA_SIGMA_FLOOR,
+            reason="minimum dissipation: with the wall velocities prescribed, force-free "
+            "rigid bodies can only raise the power the walls put in (the rigidity "
+            "constraint subtracts M_wS M_SS⁻¹ M_Sw from the walls' mobility and lubrication "
+            "adds a positive semi-definite resistance), and the conservative repulsion "
+            "(eq 7) does no net work over a steady run, so the time-averaged η_r exceeds "
+            "1 (Helmholtz–Korteweg minimum dissipation); a sign or normalisation error "
+            "of the wall force fails."))
+    metrics += time_claims(st)
     no_plateau = [f"{_label(r['a_r'])} φ={r['phi']:g}" for r in st["runs"]
                   if not (r["eta_plateau"] and r["eta_s_plateau"])]
     full = ctx.suite == "full"
@@ -425,6 +551,12 @@ def suspension_viscosity_fraction(ctx: RunContext) -> CaseResult:
             f"(η_r − 1)/φ = {(p['eta'] - 1) / p['phi_actual']:.3f}; stresslet estimate "
             f"{p['eta_s']:.4f} ± {p['eta_s_err']:.2g}; {100 * p['near_wall_fraction']:.0f} % "
             "of the spheres within the exact sphere–plane correction (gap < 4a)"))
+    pts_by = {(p["a_r"], p["phi"]): p for p in st["points"]}
+    phis = sorted(st["phis"])
+    for a in BODIES:
+        for lo, hi in zip(phis[:-1], phis[1:], strict=True):
+            metrics.append(_rise_metric(_label(a), pts_by[(a, lo)], pts_by[(a, hi)]))
+    metrics += fraction_claims(st)
     return CaseResult(
         metrics=metrics,
         params={**_common_params(ctx.suite), "areal fractions": list(st["phis"]),
@@ -545,8 +677,9 @@ def _rise_metric(label: str, lo: dict[str, Any], hi: dict[str, Any]) -> Metric:
         f"{label}: η_r(φ={hi['phi']:g}) − η_r(φ={lo['phi']:g})", hi["eta"] - lo["eta"],
         math.hypot(hi["eta_err"], lo["eta_err"]),
         min(hi["n_independent"], lo["n_independent"]), floor=ETA_SIGMA_FLOOR,
-        reason="the paper (Fig 10): η_r rises with φ; a flat or falling η_r, or an unusable "
-        "error bar, fails.")
+        reason="the paper (Fig 10) and every model of a suspension: more rigid bodies, "
+        "more dissipation (each added body adds a rigidity constraint: minimum "
+        "dissipation); a flat or falling η_r, or an unusable error bar, fails.")
 
 
 def _above_metric(label: str, fib: dict[str, Any], sph: dict[str, Any], check: bool,
@@ -738,10 +871,8 @@ def suspension_consistency(ctx: RunContext) -> CaseResult:
             reason=f"information: per sphere, the orbit-averaged fiber raises η_r more than "
             f"a free sphere (k = {coeffs[a]['k']:.4f} vs {k_mid:.4f}; over uniform θ "
             f"{coeffs[a]['k_uniform']:.4f}): the dilute limit of 'fibers above spheres'"))
-    # -- the paper's findings on the study's points
-    for a in BODIES:
-        for lo, hi in zip(phis[:-1], phis[1:], strict=True):
-            metrics.append(_rise_metric(_label(a), pts_by[(a, lo)], pts_by[(a, hi)]))
+    # -- the paper's findings on the study's points (η_r rising with φ: checked in
+    # suspension_viscosity_fraction)
     # fibers above spheres: checked where this model predicts it (the dilute limit away
     # from the walls), information over the whole gap, where it does not
     for a in (2, 4):

@@ -220,7 +220,21 @@ def _gcb_raw() -> tuple[list[str], list[list[str]]]:
     return lines[0].split(","), [ln.split(",") for ln in lines[1:]]
 
 
+def _fourth_figure(txt: str) -> float:
+    """One unit of the 4th significant figure of the printed value ``txt``."""
+    v = abs(float(txt))
+    return 10.0 ** (math.floor(math.log10(v)) - 3) if v > 0 else _last_digit(txt)
+
+
+#: Tolerance of a published table, in units of its last trustworthy digit: 0.5 for correct
+#: rounding of the printed value plus 1 for the authors' own truncated series (GCB compute
+#: by truncated bispherical sums and print what they trust).  A property of the table, not
+#: of the measured agreement.
+TABLE_UNITS = 1.5
+
+
 def _last_digit(txt: str) -> float:
+    """One unit of the last printed digit of ``txt`` (mantissa decimals and exponent)."""
     mant, _, exp = txt.lower().partition("e")
     frac = mant.split(".")[1] if "." in mant else ""
     return 10.0 ** (-len(frac) + (int(exp) if exp else 0))
@@ -289,24 +303,29 @@ def bispherical_two_sphere(ctx: RunContext) -> CaseResult:
         sp_alpha.append(alpha)
         for n in ("Ft", "Tt", "Fr", "Tr", "Fs", "Ts"):
             txt = row[head.index(n)]
-            sp_units[n].append(abs(float(txt) - v[n]) / _last_digit(txt))
+            # Fs, Ts come from a transcription of GCB II that mixes 4 and 5 significant
+            # figures (1.278 next to 0.97419): only the first 4 are known to be GCB's
+            unit = _fourth_figure(txt) if n in ("Fs", "Ts") else _last_digit(txt)
+            sp_units[n].append(abs(float(txt) - v[n]) / unit)
         txt = row[head.index("Brenner_lambda_series_computed")]
         sp_units["lambda_ser"].append(abs(float(txt) - v["lambda"]) / _last_digit(txt))
         txt = row[head.index("Brenner61_table")]
         if txt:
             lam_tab.append(abs(float(txt) - v["lambda"]) / v["lambda"])
     for n, units in sp_units.items():
-        tol = {"Fs": 4.0, "Ts": 4.0}.get(n, 1.5 if n != "lambda_ser" else 1.0)
+        unit_name = "4th significant figure" if n in ("Fs", "Ts") else "last digit"
         metrics.append(
             Metric(
-                f"sphere-plane {n} vs table (units of last digit)",
+                f"sphere-plane {n} vs table (units of {unit_name})",
                 float(max(units)),
                 0.0,
-                tol,
+                TABLE_UNITS,
                 absolute=True,
-                reason="GCB 1967 I (Ft..Tr, 5 digits from their truncated sums): 1.5 units; "
-                "GCB II (Fs, Ts, transcribed in a public code): 4 units; Brenner's series "
-                "summed (lambda_ser, 8 digits): 1 unit; evaluated at GCB's alpha (h = cosh alpha)",
+                reason="1.5 units = 0.5 (rounding of the printed value) + 1 (the authors' "
+                "truncated sums), see TABLE_UNITS; GCB 1967 I for Ft..Tr (last printed digit), "
+                "GCB II for Fs, Ts via a transcription whose digits beyond the 4th significant "
+                "figure are not known to be GCB's (unit: 4th figure); Brenner's series summed "
+                "to 8 digits (lambda_ser), same rule; evaluated at GCB's alpha (h = cosh alpha)",
             )
         )
     metrics.append(
