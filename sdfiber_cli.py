@@ -80,15 +80,34 @@ def _bench_default(args: argparse.Namespace) -> int:
     return _verdict(doc)
 
 
+def _warn(message: object) -> None:
+    """One ``sdfiber: warning:`` line on stderr."""
+    print(f"sdfiber: warning: {message}", file=sys.stderr)
+
+
 def _simulate(args: argparse.Namespace) -> int:
+    import warnings
+
     from sd.config import load_config
+    from sd.integrate import CheckpointWarning
     from sd.runs import run_simulation
 
     cfg = load_config(args.config)
     if args.max_steps is not None and args.max_steps < 1:
         raise ValueError(f"--max-steps must be >= 1, got {args.max_steps}")
-    res = run_simulation(cfg, folder=args.out, resume=args.resume, force=args.force,
-                         progress=not args.no_progress, max_steps=args.max_steps)
+    if cfg.boundary_note:  # a defaulted flow is said first, never silent
+        print(f"{cfg.source}: {cfg.boundary_note}", flush=True)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", CheckpointWarning)
+        try:
+            res = run_simulation(cfg, folder=args.out, resume=args.resume, force=args.force,
+                                 progress=not args.no_progress, max_steps=args.max_steps)
+        finally:
+            for w in caught:
+                if issubclass(w.category, CheckpointWarning):
+                    _warn(w.message)
+                else:
+                    warnings.showwarning(w.message, w.category, w.filename, w.lineno)
     print(f"{res.folder}: {res.status}: {res.message}")
     return 0 if res.ok else 1
 
@@ -103,13 +122,30 @@ def _sweep(args: argparse.Namespace) -> int:
         for r in sweep.runs:
             print(f"{r.name}: {r.folder}  {r.overrides}")
         return 0
-    results = run_sweep(sweep, scheduler=args.scheduler, n_workers=args.workers)
+    if not args.connect_timeout > 0:
+        raise ValueError(f"--connect-timeout must be > 0 seconds, got {args.connect_timeout}")
+    notes: dict[str, int] = {}
+    for r in sweep.runs:
+        note = r.config().boundary_note
+        if note:
+            notes[note] = notes.get(note, 0) + 1
+    for note, n in notes.items():  # a defaulted flow is said first, never silent
+        print(f"{sweep.source}: {n} of {len(sweep.runs)} runs: {note}", flush=True)
+    results = run_sweep(sweep, scheduler=args.scheduler, n_workers=args.workers,
+                        connect_timeout=args.connect_timeout)
     code, line = summarise(results)
     for r in results:
+        for w in r.get("warnings", ()):
+            _warn(f"{r['name']}: {w}")
         if r["status"] not in ("complete", "skipped", "already-complete"):
             print(f"  {r['name']}: {r['status']}: {r['message']}")
     print(f"sweep {sweep.folder}: {line}")
     return code
+
+
+#: Default of ``sdfiber sweep --connect-timeout`` (seconds): sd.runs.SCHEDULER_TIMEOUT,
+#: copied so that ``--help`` does not import the solver (tests check they agree).
+SCHEDULER_TIMEOUT = 5.0
 
 
 RUN_EXIT_CODES = """exit status:
@@ -168,7 +204,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sm.add_argument("config", help="the run's TOML config")
     sm.add_argument("--resume", action="store_true",
-                    help="continue from the folder's last checkpoint (bit-identical)")
+                    help="continue from the folder's last checkpoint (bit-identical); if "
+                         "checkpoint.npz is unusable, from checkpoint.prev.npz (a warning)")
     sm.add_argument("--force", action="store_true",
                     help="start over, deleting the outputs of an earlier run in the folder")
     sm.add_argument("--out", default=None, help="output folder (default: output.folder)")
@@ -186,8 +223,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sw.add_argument("sweep", help="the sweep's TOML file")
     sw.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                    help="an existing Dask scheduler (default: a LocalCluster on this "
-                         "machine's cores; 'sync' runs in this process)")
+                    help="an existing Dask scheduler, tcp://HOST:PORT (default: a "
+                         "LocalCluster on this machine's cores; 'sync' runs in this "
+                         "process); one that does not answer within --connect-timeout "
+                         "is an error (exit 2)")
+    sw.add_argument("--connect-timeout", type=float, default=SCHEDULER_TIMEOUT,
+                    metavar="S", help="seconds to wait for --scheduler ADDRESS to answer "
+                                      f"(default: {SCHEDULER_TIMEOUT:g})")
     sw.add_argument("--workers", type=int, default=None, metavar="N",
                     help="LocalCluster worker processes (default: the number of cores)")
     sw.add_argument("--dry-run", action="store_true", help="list the runs and exit")

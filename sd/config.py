@@ -333,6 +333,41 @@ class RunConfig:
         return (self.rigidity or RigidityConfig()).build()
 
     @property
+    def boundary(self) -> str:
+        """What bounds and drives the flow, in words (recorded in ``run.json``).
+
+        Mirrors :class:`sd.System`'s defaults: without ``[walls]``, ``[plane_wall]``,
+        ``[box]`` and ``[flow]`` the run is in unbounded simple shear of rate 1; a
+        ``[box]`` without ``[flow]`` is a periodic box with no imposed flow.
+        """
+        if self.walls is not None:
+            w = self.walls
+            return (f"two walls ([walls], model {w.model!r}): gap {w.gap:g}, speed {w.speed:g}, "
+                    f"shear rate 2U/H = {2.0 * w.speed / w.gap:g}")
+        if self.plane_wall is not None:
+            return (f"one plane wall y = 0 ([plane_wall]) under simple shear, rate "
+                    f"{self.plane_wall.shear_rate:g}")
+        if self.box is not None:
+            if self.flow is None:
+                return "periodic box at rest (default: [box] without [flow], no imposed flow)"
+            return f"sheared periodic (Lees-Edwards) box, rate {self.flow.rate:g}"
+        if self.flow is None:
+            return ("unbounded simple shear, rate 1 (default: no [walls], [plane_wall], [box] "
+                    "or [flow])")
+        return f"unbounded simple shear ([flow]), rate {self.flow.rate:g}"
+
+    @property
+    def boundary_note(self) -> str | None:
+        """A one-line notice when the flow was not asked for but defaulted (else None):
+        ``sdfiber simulate`` prints it first, so a forgotten ``[walls]`` is not silent."""
+        if self.walls is None and self.plane_wall is None and self.flow is None:
+            if self.box is None:
+                return ("no [walls] and no [flow]: unbounded simple shear, rate 1 "
+                        "(CONVENTIONS.md)")
+            return "[box] without [flow]: a periodic box at rest, no imposed flow"
+        return None
+
+    @property
     def name(self) -> str:
         """The run's name: the config file's stem (``run`` without a file)."""
         return Path(self.source).stem if self.source else "run"
@@ -516,6 +551,9 @@ def config_from_dict(data: dict, source: str | None = None) -> RunConfig:
 def read_toml(path: str | Path, what: str = "config") -> dict[str, Any]:
     """The TOML document at ``path``; a missing file or bad TOML is a ``ValueError``."""
     p = Path(path)
+    if p.is_dir():
+        raise ValueError(f"{p}: is a folder, not a {what} file; give the path of the TOML "
+                         f"{what} file itself")
     try:
         with open(p, "rb") as fh:
             return tomllib.load(fh)
@@ -523,6 +561,11 @@ def read_toml(path: str | Path, what: str = "config") -> dict[str, Any]:
         raise ValueError(f"{p}: no such {what} file") from None
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"{p}: not valid TOML: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{p}: not a text (UTF-8) TOML file: {exc}") from None
+    except OSError as exc:  # permissions, a special file, ...
+        raise ValueError(f"{p}: cannot read the {what} file: "
+                         f"{exc.strerror or type(exc).__name__}") from None
 
 
 def load_config(path: str | Path) -> RunConfig:

@@ -17,10 +17,14 @@ step sequence, so the continued run is bit-identical to an uninterrupted one.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
+import os
 import sys
 import time
+import warnings
+import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
@@ -33,9 +37,69 @@ from sd.system import OverlapError, System, as_bool
 if TYPE_CHECKING:
     from sd.penalty import PaperRigidity
 
-__all__ = ["Trajectory", "RunState", "SimulationError", "simulate", "step_sizes", "METHODS"]
+__all__ = ["Trajectory", "RunState", "SimulationError", "simulate", "step_sizes", "METHODS",
+           "CheckpointError", "CheckpointWarning", "load_checkpoint", "previous_checkpoint"]
 
 METHODS = ("rk4", "ab2", "euler")
+
+
+class CheckpointError(ValueError):
+    """A trajectory or checkpoint file that cannot be used: truncated, empty, not an
+    ``.npz`` of :meth:`Trajectory.save_npz`, or with arrays that disagree."""
+
+
+class CheckpointWarning(UserWarning):
+    """A checkpoint could not be read and the previous generation was used instead."""
+
+
+def previous_checkpoint(path: str) -> str:
+    """The file :meth:`Trajectory.save_checkpoint` keeps the previous checkpoint in:
+    ``run.npz`` → ``run.prev.npz`` (other names: ``NAME.prev``)."""
+    p = str(path)
+    return p[:-4] + ".prev.npz" if p.endswith(".npz") else p + ".prev"
+
+
+def _fsync_dir(path: str) -> None:
+    """Flush the renames in ``path``'s folder to disk (where the OS allows it)."""
+    with contextlib.suppress(OSError, AttributeError):
+        fd = os.open(os.path.dirname(os.path.abspath(path)), os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+
+
+def load_checkpoint(path: str) -> tuple[Trajectory, str]:
+    """The newest usable checkpoint of ``path`` and the file it came from.
+
+    Tries ``path``, then its previous generation (:func:`previous_checkpoint`); a file
+    is used when it loads completely (every array read, zip CRCs checked), holds a
+    :class:`RunState` and its arrays agree (:meth:`Trajectory.check`).  Falling back to
+    the previous one issues a :class:`CheckpointWarning` saying why.  When neither is
+    usable, :class:`CheckpointError` names both files and what is wrong with each.
+    """
+    prev = previous_checkpoint(path)
+    why: dict[str, str] = {}
+    for i, p in enumerate((str(path), prev)):
+        if not os.path.exists(p):
+            why[p] = "missing"
+            continue
+        try:
+            traj = Trajectory.load_npz(p)
+            if traj.state is None:
+                raise CheckpointError("no run state (a trajectory, not a checkpoint)")
+            traj.check()
+        except CheckpointError as exc:
+            why[p] = str(exc).removeprefix(f"{p}: ")
+            continue
+        if i > 0:
+            warnings.warn(f"checkpoint {path} is unusable ({why[str(path)]}); resuming "
+                          f"from the previous checkpoint {p} (step {traj.state.step}, "
+                          f"t = {traj.state.t:.6g})", CheckpointWarning, stacklevel=2)
+        return traj, p
+    raise CheckpointError(
+        "no usable checkpoint: " + "; ".join(f"{p}: {w}" for p, w in why.items())
+        + ". Start the run over (sdfiber simulate --force, or delete the files)")
 
 
 @dataclass
@@ -157,39 +221,110 @@ class Trajectory:
         """Centre of each free sphere (nt, n_free, 2)."""
         return self.body_center[:, self.n_fibers :]
 
+    def _arrays(self) -> dict[str, np.ndarray]:
+        """Everything :meth:`save_npz` writes, as named arrays."""
+        out = {"t": self.t, "body_center": self.body_center, "body_angle": self.body_angle,
+               "body_omega": self.body_omega, "n_fibers": self.n_fibers}
+        out.update({k: getattr(self, k) for k in self.WALL_FIELDS
+                    if getattr(self, k) is not None})
+        if self.state is not None:
+            out.update(self.state.to_arrays())
+        out["meta_json"] = np.asarray(json.dumps(self.meta, default=str, sort_keys=True))
+        return out
+
+    def _write_tmp(self, path: str) -> str:
+        """Write the ``.npz`` to a temporary file beside ``path``, flushed to disk
+        (fsync); returns its name.  Nothing is left behind if writing fails."""
+        tmp = f"{path}.{os.getpid()}.tmp.npz"
+        try:
+            with open(tmp, "wb") as fh:
+                np.savez(fh, **self._arrays())
+                fh.flush()
+                os.fsync(fh.fileno())
+        except BaseException:
+            with contextlib.suppress(OSError):
+                os.remove(tmp)
+            raise
+        return tmp
+
     def save_npz(self, path: str) -> None:
         """Write the trajectory to a NumPy ``.npz`` file (atomically: temp file + rename).
 
         Besides the arrays, ``meta`` goes in as JSON (``meta_json``; values JSON cannot
         hold are written as their ``str``) and the :class:`RunState` as ``state_*``.
         """
-        import os
+        os.replace(self._write_tmp(path), path)
 
-        tmp = f"{path}.tmp.npz"
-        extra = {k: getattr(self, k) for k in self.WALL_FIELDS if getattr(self, k) is not None}
-        if self.state is not None:
-            extra.update(self.state.to_arrays())
-        extra["meta_json"] = np.asarray(json.dumps(self.meta, default=str, sort_keys=True))
-        np.savez(
-            tmp,
-            t=self.t,
-            body_center=self.body_center,
-            body_angle=self.body_angle,
-            body_omega=self.body_omega,
-            n_fibers=self.n_fibers,
-            **extra,
-        )
+    def save_checkpoint(self, path: str) -> None:
+        """Write a checkpoint to ``path``, keeping the one before as the previous generation.
+
+        The new file is written to a temporary file and flushed to disk; then the old
+        ``path`` (if any) is renamed to :func:`previous_checkpoint` (``run.npz`` →
+        ``run.prev.npz``) and the temporary file to ``path``, so that a crash at any
+        point leaves at least one complete checkpoint, and a checkpoint damaged later
+        (a truncated copy, a full disk) still has its predecessor to fall back on
+        (:func:`load_checkpoint`).  The file format is that of :meth:`save_npz`.
+        """
+        tmp = self._write_tmp(path)
+        if os.path.exists(path):
+            os.replace(path, previous_checkpoint(path))
         os.replace(tmp, path)
+        _fsync_dir(path)
 
     @classmethod
     def load_npz(cls, path: str) -> Trajectory:
-        """Read a trajectory written by :meth:`save_npz`."""
-        with np.load(path) as d:
-            extra = {k: d[k] for k in cls.WALL_FIELDS if k in d}
-            meta = json.loads(str(d["meta_json"])) if "meta_json" in d else {}
-            return cls(t=d["t"], body_center=d["body_center"], body_angle=d["body_angle"],
-                       body_omega=d["body_omega"], n_fibers=int(d["n_fibers"]), meta=meta,
-                       state=RunState.from_arrays(d), **extra)
+        """Read a trajectory written by :meth:`save_npz`.
+
+        A file that is not a complete one (truncated, empty, not an ``.npz``, arrays
+        missing) raises :class:`CheckpointError` (a ``ValueError``) naming it; a missing
+        file ``FileNotFoundError``.
+        """
+        try:
+            with np.load(path) as d:
+                extra = {k: d[k] for k in cls.WALL_FIELDS if k in d}
+                meta = json.loads(str(d["meta_json"])) if "meta_json" in d else {}
+                return cls(t=d["t"], body_center=d["body_center"], body_angle=d["body_angle"],
+                           body_omega=d["body_omega"], n_fibers=int(d["n_fibers"]), meta=meta,
+                           state=RunState.from_arrays(d), **extra)
+        except FileNotFoundError:
+            raise
+        except (zipfile.BadZipFile, EOFError, OSError, KeyError, ValueError, TypeError) as exc:
+            raise CheckpointError(f"{path}: not a complete sd trajectory file "
+                                  f"({type(exc).__name__}: {exc})") from exc
+
+    def check(self) -> None:
+        """Raise :class:`CheckpointError` unless the arrays agree with each other: t
+        (nt,), body_center (nt, nb, 2), body_angle and body_omega (nt, nb), wall fields
+        with nt rows, 0 <= n_fibers <= nb, and a :class:`RunState` (if any) with nb bodies
+        at a time not before the last saved one."""
+        t = np.asarray(self.t)
+        nt = t.shape[0] if t.ndim == 1 else -1
+        c = np.asarray(self.body_center)
+        nb = c.shape[1] if c.ndim == 3 else -1
+        bad = []
+        if nt < 0:
+            bad.append(f"t has shape {t.shape}, not (nt,)")
+        if c.shape != (nt, nb, 2):
+            bad.append(f"body_center has shape {c.shape}, not (nt, n_bodies, 2)")
+        for k in ("body_angle", "body_omega"):
+            if np.shape(getattr(self, k)) != (nt, nb):
+                bad.append(f"{k} has shape {np.shape(getattr(self, k))}, not ({nt}, {nb})")
+        for k in self.WALL_FIELDS:
+            v = getattr(self, k)
+            if v is not None and (np.ndim(v) < 1 or np.shape(v)[0] != nt):
+                bad.append(f"{k} has shape {np.shape(v)}, not {nt} rows")
+        if not 0 <= self.n_fibers <= max(nb, 0):
+            bad.append(f"n_fibers {self.n_fibers} is not in [0, {nb}]")
+        st = self.state
+        if st is not None:
+            if np.shape(st.centers) != (nb, 2) or np.shape(st.angles) != (nb,):
+                bad.append(f"the run state has {np.shape(st.centers)} centres and "
+                           f"{np.shape(st.angles)} angles for {nb} bodies")
+            if st.step < 0 or (nt > 0 and not st.t >= float(t[-1])):
+                bad.append(f"the run state (step {st.step}, t = {st.t!r}) is before the "
+                           f"last saved time {float(t[-1]) if nt > 0 else None!r}")
+        if bad:
+            raise CheckpointError("; ".join(bad))
 
     def save_csv(self, path: str) -> None:
         """Long-format CSV (t, body, kind, x, y, theta, omega) for pandas / spreadsheets.
@@ -373,7 +508,9 @@ def simulate(
     returns the trajectory up to the last completed step (``meta["interrupted"]``),
     and with ``checkpoint="run.npz"`` the saved states are also written there every
     ``checkpoint_every`` steps (counted from the run's start) and at the end
-    (:meth:`Trajectory.load_npz` reads it, atomically written).
+    (:meth:`Trajectory.save_checkpoint`: atomically, the previous one kept as
+    ``run.prev.npz``; :func:`load_checkpoint` reads the newest usable one,
+    :meth:`Trajectory.load_npz` the file itself).
 
     In a sheared box (Lees–Edwards cell) the centres are wrapped back into the cell after
     every step, a centre leaving through y = Ly re-entering at (x − s(t), y − Ly); the
@@ -558,7 +695,7 @@ def simulate(
                 run_meta["error"] = f"{type(exc).__name__}: {exc}"
                 traj = snapshot()
                 if checkpoint:
-                    traj.save_npz(checkpoint)
+                    traj.save_checkpoint(checkpoint)
                 what = "an overlap" if isinstance(exc, OverlapError) else type(exc).__name__
                 t_good = float(traj.t[-1]) if traj.t.size else math.nan
                 kept = (f"The trajectory up to t = {t_good:.6g} is on this exception "
@@ -586,7 +723,7 @@ def simulate(
             if is_save(step + 1):
                 saved.append((t_new, c_new.copy(), a_new.copy()))
             if checkpoint and (step + 1) % checkpoint_every == 0:
-                snapshot().save_npz(checkpoint)
+                snapshot().save_checkpoint(checkpoint)
             if callable(progress):
                 progress(t_new, t_end)
             elif progress and time.perf_counter() - last > 5.0:
@@ -603,5 +740,5 @@ def simulate(
               file=sys.stderr, flush=True)
     traj = snapshot()
     if checkpoint:
-        traj.save_npz(checkpoint)
+        traj.save_checkpoint(checkpoint)
     return traj

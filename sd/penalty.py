@@ -528,7 +528,7 @@ def simulate_paper(
                 run_meta["error"] = f"{type(exc).__name__}: {exc}"
                 traj = snapshot()
                 if checkpoint:
-                    traj.save_npz(checkpoint)
+                    traj.save_checkpoint(checkpoint)
                 what = "an overlap" if isinstance(exc, OverlapError) else type(exc).__name__
                 t_good = float(traj.t[-1]) if traj.t.size else math.nan
                 raise SimulationError(
@@ -545,7 +545,7 @@ def simulate_paper(
             if is_save(step + 1):
                 saved.append((t_new, res.centers.copy(), res.angles.copy()))
             if checkpoint and (step + 1) % checkpoint_every == 0:
-                snapshot().save_npz(checkpoint)
+                snapshot().save_checkpoint(checkpoint)
             if callable(progress):
                 progress(t_new, t_end)
             elif progress and time.perf_counter() - last > 5.0:
@@ -558,5 +558,5 @@ def simulate_paper(
               file=sys.stderr, flush=True)
     traj = snapshot()
     if checkpoint:
-        traj.save_npz(checkpoint)
+        traj.save_checkpoint(checkpoint)
     return traj

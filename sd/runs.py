@@ -3,8 +3,12 @@ r"""Long runs and sweeps: checkpoints, resume, outputs with provenance, Dask swe
 One run (:func:`run_simulation`, ``sdfiber simulate CONFIG.toml``) writes into its folder:
 
 * ``checkpoint.npz`` — the trajectory so far with its :class:`sd.integrate.RunState`,
-  every ``output.checkpoint_every`` steps, atomically (temporary file + rename);
-  ``--resume`` continues from it, bit-identically to an uninterrupted run;
+  every ``output.checkpoint_every`` steps, atomically (temporary file, fsync, rename),
+  the one before kept as ``checkpoint.prev.npz``; ``--resume`` continues from the newest
+  that loads completely and consistently (:func:`sd.integrate.load_checkpoint`; falling
+  back to the previous one is a warning, and the unusable file is kept as
+  ``checkpoint.npz.corrupt``; neither usable is a ``ValueError`` naming both),
+  bit-identically to an uninterrupted run;
 * ``trajectory.npz`` (:meth:`sd.Trajectory.save_npz`: wall observables when there are
   walls, ``meta_json`` with the config, seed and sdfiber version), and as
   ``output.formats`` asks: ``spheres.pvd`` + ``vtu/spheres_NNNNNN.vtu`` (a VTU time
@@ -13,7 +17,8 @@ One run (:func:`run_simulation`, ``sdfiber simulate CONFIG.toml``) writes into i
   data: ``body`` (body index; wall spheres −1 lower, −2 upper when
   ``output.wall_spheres``), ``theta``, ``omega``, ``radius``;
 * ``run.json`` — the provenance sidecar: sdfiber version, seed, the normalised and the
-  raw config, its hash, status, progress, timings;
+  raw config, its hash, ``boundary`` (what bounds and drives the flow, defaults named:
+  :attr:`sd.config.RunConfig.boundary`), status, progress, timings;
 * ``complete.json`` — the completion marker, written last and atomically, naming the
   config hash.  A folder with it holds a finished run that is never recomputed.
 
@@ -50,6 +55,7 @@ import re
 import sys
 import time
 import uuid
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -58,7 +64,15 @@ from typing import Any
 import numpy as np
 
 from sd.config import RunConfig, apply_overrides, config_from_dict
-from sd.integrate import SimulationError, Trajectory, simulate, step_sizes
+from sd.integrate import (
+    CheckpointWarning,
+    SimulationError,
+    Trajectory,
+    load_checkpoint,
+    previous_checkpoint,
+    simulate,
+    step_sizes,
+)
 
 __all__ = [
     "RunResult",
@@ -70,19 +84,27 @@ __all__ = [
     "load_sweep",
     "run_sweep",
     "CHECKPOINT",
+    "CHECKPOINT_PREV",
+    "SCHEDULER_TIMEOUT",
     "MARKER",
     "SIDECAR",
     "WORKER_ENV",
 ]
 
 CHECKPOINT = "checkpoint.npz"
+#: The checkpoint generation before :data:`CHECKPOINT` (see Trajectory.save_checkpoint).
+CHECKPOINT_PREV = previous_checkpoint(CHECKPOINT)
+#: An unusable checkpoint that a resume fell back from is kept under this name.
+CHECKPOINT_BAD = CHECKPOINT + ".corrupt"
+#: Seconds :func:`run_sweep` waits to connect to a given Dask scheduler address.
+SCHEDULER_TIMEOUT = 5.0
 MARKER = "complete.json"
 SIDECAR = "run.json"
 #: Environment of sweep worker processes: one thread each (numba, OpenMP, BLAS).
 WORKER_ENV = {"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
               "MKL_NUM_THREADS": "1"}
 _OUTPUTS = ("trajectory.npz", "trajectory.csv", "trajectory_walls.csv", "spheres.pvd",
-            "spheres.xdmf", SIDECAR, CHECKPOINT, MARKER)
+            "spheres.xdmf", SIDECAR, CHECKPOINT, CHECKPOINT_PREV, CHECKPOINT_BAD, MARKER)
 
 
 def _version() -> str:
@@ -317,7 +339,10 @@ def run_simulation(
     """Run the simulation ``config`` describes into ``folder`` (default ``config.folder``).
 
     ``resume=True`` continues from the folder's checkpoint (or starts when there is
-    none; returns at once when the folder already holds the finished run); without it
+    none; returns at once when the folder already holds the finished run): the newest
+    usable one of ``checkpoint.npz`` and ``checkpoint.prev.npz`` (a fallback is a
+    :class:`sd.integrate.CheckpointWarning`; neither usable a
+    :class:`sd.integrate.CheckpointError`, a ``ValueError``); without it
     a folder holding a run is refused unless ``force=True`` (which deletes its outputs).
     The continued run is bit-identical to an uninterrupted one: same step sequence,
     same state bits (:class:`sd.integrate.RunState`), and the rebuilt initial system is
@@ -333,6 +358,7 @@ def run_simulation(
         raise ValueError(f"output.folder {folder} exists and is not a folder")
     chash = config_hash(config)
     ckpt = folder / CHECKPOINT
+    has_ckpt = ckpt.exists() or (folder / CHECKPOINT_PREV).exists()
     n_steps = step_sizes(config.time.t_end, config.time.dt).size
     if is_complete(folder, config) and not force:
         if resume:
@@ -340,7 +366,7 @@ def run_simulation(
                              steps_done=n_steps, n_steps=n_steps)
         raise ValueError(f"{folder} already holds the finished run; use --force to run it "
                          "again (deletes its outputs)")
-    if ckpt.exists() and not (resume or force):
+    if has_ckpt and not (resume or force):
         raise ValueError(f"{folder} holds a checkpoint of an unfinished run; use --resume to "
                          "continue it or --force to start over")
     if force:
@@ -351,22 +377,33 @@ def run_simulation(
     info = {"sdfiber_version": _version(), "seed": config.seed, "config": config.to_dict(),
             "config_hash": chash, "config_source": config.source}
     previous = None
-    if resume and ckpt.exists():
-        previous = Trajectory.load_npz(str(ckpt))
+    used: str | None = None
+    if resume and has_ckpt:
+        previous, used = load_checkpoint(str(ckpt))  # CheckpointError: neither usable
         if previous.meta.get("config_hash") != chash:
-            raise ValueError(f"{ckpt} was written by a different config (hash "
+            raise ValueError(f"{used} was written by a different config (hash "
                              f"{previous.meta.get('config_hash')}, now {chash}); resume needs "
                              "the same config, or use --force to start over")
-        if previous.state is None or not (
+        if previous.t.size == 0 or not (
                 np.array_equal(previous.body_center[0], system.body_centers())
                 and np.array_equal(previous.body_angle[0], system.body_angles())):
-            raise ValueError(f"{ckpt}: the rebuilt initial configuration differs from the "
+            raise ValueError(f"{used}: the rebuilt initial configuration differs from the "
                              "checkpointed run's; cannot resume bit-identically")
+        if used != str(ckpt) and ckpt.exists():
+            # keep the unusable file for inspection, and out of the rotation: the next
+            # checkpoint must not push the good previous generation out
+            os.replace(ckpt, folder / CHECKPOINT_BAD)
+            warnings.warn(f"{ckpt} was moved to {folder / CHECKPOINT_BAD} (kept for "
+                          "inspection); the run continues from the previous checkpoint",
+                          CheckpointWarning, stacklevel=2)
     done0 = previous.state.step if previous is not None else 0
     base = dict(info, config_raw=config.raw, python=platform.python_version(),
                 numpy=np.__version__, n_bodies=system.n_bodies, n_spheres=system.n_spheres,
                 n_steps=n_steps, started_at=_now(), output_folder=str(folder),
-                resumed_from_step=done0, numba_threads=_numba_threads())
+                resumed_from_step=done0, numba_threads=_numba_threads(),
+                boundary=config.boundary)
+    if used is not None:
+        base["resumed_from_file"] = Path(used).name
     if system.walls is not None or system.box is not None:
         from sd.suspension import areal_fraction
 
@@ -560,14 +597,20 @@ def _run_one(data: dict, source: str | None, worker: bool = True) -> dict:
         except Exception:  # pragma: no cover - numba missing or thread pool fixed
             pass
     w0 = time.perf_counter()
-    try:
-        cfg = config_from_dict(data, source=source)
-        res = run_simulation(cfg, resume=True, progress=False)
-        return {"folder": str(res.folder), "status": res.status, "message": res.message,
-                "wall_time": time.perf_counter() - w0}
-    except Exception as exc:  # a bad run must not take the sweep down
-        return {"folder": str(data.get("output", {}).get("folder")), "status": "failed",
-                "message": f"{type(exc).__name__}: {exc}", "wall_time": time.perf_counter() - w0}
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", CheckpointWarning)
+        try:
+            cfg = config_from_dict(data, source=source)
+            res = run_simulation(cfg, resume=True, progress=False)
+            out = {"folder": str(res.folder), "status": res.status, "message": res.message}
+        except Exception as exc:  # a bad run must not take the sweep down
+            out = {"folder": str(data.get("output", {}).get("folder")), "status": "failed",
+                   "message": f"{type(exc).__name__}: {exc}"}
+    # a checkpoint fallback happened in the worker: say so in the result
+    out["warnings"] = [str(w.message) for w in caught if issubclass(w.category,
+                                                                    CheckpointWarning)]
+    out["wall_time"] = time.perf_counter() - w0
+    return out
 
 
 def run_sweep(
@@ -575,18 +618,29 @@ def run_sweep(
     scheduler: str | None = None,
     n_workers: int | None = None,
     echo: Callable[[str], None] | None = print,
+    connect_timeout: float = SCHEDULER_TIMEOUT,
 ) -> list[dict]:
     """Run every unfinished run of ``sweep``; returns one result dict per run.
 
     ``scheduler``: None starts a Dask ``LocalCluster`` on this machine (``n_workers``
     processes, default the number of cores, one thread each, with :data:`WORKER_ENV`);
-    an address (``tcp://host:8786``) uses that cluster; ``"threads"`` an in-process
+    an address (``tcp://host:8786``) uses that cluster (a scheduler that does not
+    answer within ``connect_timeout`` seconds, :data:`SCHEDULER_TIMEOUT` by default, is a
+    ``ValueError`` naming the address); ``"threads"`` an in-process
     Dask cluster (one worker thread; for tests); ``"sync"`` runs in this process
     without Dask.  Runs whose folder has the completion marker are skipped (a marker of
     another config is a ``ValueError`` before anything starts); unfinished runs resume
     from their checkpoints.  Results: ``name``, ``folder``, ``status`` ("complete",
-    "skipped", "failed", ...), ``message``, ``wall_time``.
+    "skipped", "failed", ...), ``message``, ``wall_time`` and ``warnings`` (checkpoint
+    fallbacks, :func:`sd.integrate.load_checkpoint`).
     """
+    if scheduler is not None and not isinstance(scheduler, str):
+        raise ValueError(f"scheduler must be None, 'sync', 'threads' or a Dask scheduler "
+                         f"address such as tcp://host:8786, got {scheduler!r}")
+    if (isinstance(connect_timeout, bool) or not isinstance(connect_timeout, (int, float))
+            or not connect_timeout > 0 or not math.isfinite(connect_timeout)):
+        raise ValueError(f"connect_timeout must be a number of seconds > 0, got "
+                         f"{connect_timeout!r}")
     say = echo or (lambda s: None)
     sweep.folder.mkdir(parents=True, exist_ok=True)
     atomic_write_text(sweep.folder / "sweep.json", json.dumps(
@@ -598,7 +652,8 @@ def run_sweep(
     for r in sweep.runs:
         if is_complete(r.folder, r.config()):
             results[r.name] = {"name": r.name, "folder": str(r.folder), "status": "skipped",
-                               "message": "already complete", "wall_time": 0.0}
+                               "message": "already complete", "wall_time": 0.0,
+                               "warnings": []}
         else:
             pending.append(r)
     say(f"sweep: {len(sweep.runs)} runs, {len(sweep.runs) - len(pending)} already complete, "
@@ -622,7 +677,15 @@ def run_sweep(
                                    dashboard_address=None)
             client = Client(cluster)
         else:
-            client = Client(scheduler)
+            try:
+                client = Client(scheduler, timeout=connect_timeout)
+            except (OSError, TimeoutError, ValueError, TypeError) as exc:
+                raise ValueError(
+                    f"--scheduler {scheduler}: no Dask scheduler answered there within "
+                    f"{connect_timeout:g} s ({type(exc).__name__}: {exc}); check the address "
+                    "(tcp://HOST:PORT of a running `dask scheduler`), or leave --scheduler "
+                    "out for a LocalCluster on this machine. No run was started"
+                ) from None
         try:
             futures = client.map(_run_one, [r.data for r in pending],
                                  [r.source for r in pending],
@@ -634,7 +697,7 @@ def run_sweep(
                 try:
                     res = fut.result()
                 except Exception as exc:  # the worker died, etc.
-                    res = {"folder": "", "status": "failed",
+                    res = {"folder": "", "status": "failed", "warnings": [],
                            "message": f"{type(exc).__name__}: {exc}", "wall_time": math.nan}
                 results[name] = dict(res, name=name)
                 say(f"  {name}: {res['status']} ({res['wall_time']:.1f} s)")

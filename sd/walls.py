@@ -73,12 +73,13 @@ WALL_CUTOFF = 4.0
 MODELS = ("spheres", "plane")
 
 
-def _num(name: str, value: object) -> float:
+def _num(name: str, value: object, owner: str = "Walls") -> float:
+    """``value`` as a finite float; a ValueError naming ``owner.name`` otherwise."""
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ValueError(f"Walls.{name} must be a number, got {value!r}")
+        raise ValueError(f"{owner}.{name} must be a number, got {value!r}")
     v = float(value)
     if not math.isfinite(v):
-        raise ValueError(f"Walls.{name} must be finite, got {value!r}")
+        raise ValueError(f"{owner}.{name} must be finite, got {value!r}")
     return v
 
 
@@ -100,6 +101,11 @@ class Walls:
     the plane model ``length`` × ``depth`` is only the nominal wall area A_W per cell
     that turns the excess wall force into η_r (a dilute periodic array's area per
     cell); ``spacing`` and ``fluid_layer`` are unused.
+
+    ``speed`` 0 (walls at rest, no shear) is allowed for the plane model only: there the
+    bodies' motion and the wall forces are still computed and η_r (both estimates) is
+    NaN, as it has no shear to be defined by.  The sphere-row model needs U > 0 (its
+    η_r divides by the sheared empty cell's stress, and its time unit is a/U).
     """
 
     gap: float = 40.0
@@ -119,6 +125,12 @@ class Walls:
         speed = _num("speed", self.speed)
         if speed < 0.0:
             raise ValueError(f"Walls.speed must be >= 0, got {speed!r}")
+        if speed == 0.0 and self.model == "spheres":
+            raise ValueError(
+                "Walls.speed must be > 0 with model='spheres': the paper's cell is sheared "
+                "by its walls and η_r is normalised by the empty cell's wall stress, which "
+                "vanishes at rest; for two walls at rest use model='plane' (η_r is then "
+                f"NaN), got speed {speed!r}")
         setf(self, "speed", speed)
         spacing = _num("spacing", self.spacing)
         if spacing < 2.0:
@@ -229,7 +241,7 @@ class PlaneWall:
     shear_rate: float = 1.0
 
     def __post_init__(self) -> None:
-        rate = _num("shear_rate", self.shear_rate)
+        rate = _num("shear_rate", self.shear_rate, owner="PlaneWall")
         object.__setattr__(self, "shear_rate", rate)
 
     model = "plane"
