@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from typing import TextIO
 
 
 def _bench_list(args: argparse.Namespace) -> int:
@@ -97,17 +98,20 @@ def _simulate(args: argparse.Namespace) -> int:
         raise ValueError(f"--max-steps must be >= 1, got {args.max_steps}")
     if cfg.boundary_note:  # a defaulted flow is said first, never silent
         print(f"{cfg.source}: {cfg.boundary_note}", flush=True)
-    with warnings.catch_warnings(record=True) as caught:
+    with warnings.catch_warnings():  # checkpoint fallbacks: one clean line, at once
         warnings.simplefilter("always", CheckpointWarning)
-        try:
-            res = run_simulation(cfg, folder=args.out, resume=args.resume, force=args.force,
-                                 progress=not args.no_progress, max_steps=args.max_steps)
-        finally:
-            for w in caught:
-                if issubclass(w.category, CheckpointWarning):
-                    _warn(w.message)
-                else:
-                    warnings.showwarning(w.message, w.category, w.filename, w.lineno)
+        shown = warnings.showwarning
+
+        def show(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                 file: TextIO | None = None, line: str | None = None) -> None:
+            if issubclass(category, CheckpointWarning):
+                _warn(message)
+            else:
+                shown(message, category, filename, lineno, file, line)
+
+        warnings.showwarning = show
+        res = run_simulation(cfg, folder=args.out, resume=args.resume, force=args.force,
+                             progress=not args.no_progress, max_steps=args.max_steps)
     print(f"{res.folder}: {res.status}: {res.message}")
     return 0 if res.ok else 1
 

@@ -342,6 +342,9 @@ class RunConfig:
         """
         if self.walls is not None:
             w = self.walls
+            if w.speed == 0.0:  # plane model only (sd.Walls refuses sphere rows at rest)
+                return (f"two walls at rest ([walls], model {w.model!r}): gap {w.gap:g}, "
+                        "speed 0, no shear (η_r is NaN: no Couette stress to compare)")
             return (f"two walls ([walls], model {w.model!r}): gap {w.gap:g}, speed {w.speed:g}, "
                     f"shear rate 2U/H = {2.0 * w.speed / w.gap:g}")
         if self.plane_wall is not None:

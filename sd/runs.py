@@ -379,7 +379,9 @@ def run_simulation(
     previous = None
     used: str | None = None
     if resume and has_ckpt:
-        previous, used = load_checkpoint(str(ckpt))  # CheckpointError: neither usable
+        with warnings.catch_warnings(record=True) as fallback:  # said once, below
+            warnings.simplefilter("always", CheckpointWarning)
+            previous, used = load_checkpoint(str(ckpt))  # CheckpointError: neither usable
         if previous.meta.get("config_hash") != chash:
             raise ValueError(f"{used} was written by a different config (hash "
                              f"{previous.meta.get('config_hash')}, now {chash}); resume needs "
@@ -389,13 +391,14 @@ def run_simulation(
                 and np.array_equal(previous.body_angle[0], system.body_angles())):
             raise ValueError(f"{used}: the rebuilt initial configuration differs from the "
                              "checkpointed run's; cannot resume bit-identically")
-        if used != str(ckpt) and ckpt.exists():
-            # keep the unusable file for inspection, and out of the rotation: the next
-            # checkpoint must not push the good previous generation out
-            os.replace(ckpt, folder / CHECKPOINT_BAD)
-            warnings.warn(f"{ckpt} was moved to {folder / CHECKPOINT_BAD} (kept for "
-                          "inspection); the run continues from the previous checkpoint",
-                          CheckpointWarning, stacklevel=2)
+        if used != str(ckpt):
+            note = "; ".join(str(w.message) for w in fallback) or f"resuming from {used}"
+            if ckpt.exists():
+                # keep the unusable file for inspection, and out of the rotation: the next
+                # checkpoint must not push the good previous generation out
+                os.replace(ckpt, folder / CHECKPOINT_BAD)
+                note += f"; the unusable file is kept as {folder / CHECKPOINT_BAD}"
+            warnings.warn(note, CheckpointWarning, stacklevel=2)
     done0 = previous.state.step if previous is not None else 0
     base = dict(info, config_raw=config.raw, python=platform.python_version(),
                 numpy=np.__version__, n_bodies=system.n_bodies, n_spheres=system.n_spheres,
@@ -679,7 +682,14 @@ def run_sweep(
         else:
             try:
                 client = Client(scheduler, timeout=connect_timeout)
-            except (OSError, TimeoutError, ValueError, TypeError) as exc:
+            except (ValueError, TypeError) as exc:  # not an address Dask can parse
+                raise ValueError(
+                    f"--scheduler {scheduler}: not a Dask scheduler address "
+                    f"({type(exc).__name__}: {exc}); give tcp://HOST:PORT of a running "
+                    "`dask scheduler`, 'sync' to run in this process, or leave --scheduler "
+                    "out for a LocalCluster on this machine. No run was started"
+                ) from None
+            except (OSError, TimeoutError) as exc:
                 raise ValueError(
                     f"--scheduler {scheduler}: no Dask scheduler answered there within "
                     f"{connect_timeout:g} s ({type(exc).__name__}: {exc}); check the address "
