@@ -57,11 +57,13 @@ recurrences and passed to the kernels, so lubrication pair loops can call
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 
 import numba
 import numpy as np
+
+from sd.cache import cache_file as cache_file_path
+from sd.cache import load_arrays, save_arrays, source_key
 
 __all__ = [
     "NAMES",
@@ -315,48 +317,39 @@ def _xc_series(kmax: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 _COEFF_CACHE: dict[int, np.ndarray] = {}
-#: bump when the recurrences change, to invalidate the on-disk cache
-_CACHE_VERSION = 1
 
 
 def coefficients(kmax: int = N_TERMS) -> np.ndarray:
     """Series coefficients c[f, k] (22, kmax + 1) in powers of t = 2/s, KK normalisation.
 
-    ``F_f(s) = _SIGN[f] * sum_{k = parity(f) mod 2} c[f, k] t^k``; computed once per kmax.
+    ``F_f(s) = _SIGN[f] * sum_{k = parity(f) mod 2} c[f, k] t^k``; computed once per kmax
+    and cached on disk (:mod:`sd.cache`, keyed by this module's source and kmax).
     """
     if kmax in _COEFF_CACHE:
         return _COEFF_CACHE[kmax]
     cache_file = _cache_path(kmax)
-    if cache_file is not None and cache_file.exists():
-        try:
-            c = np.load(cache_file)
-            if c.shape == (22, kmax + 1) and np.all(np.isfinite(c)):
-                _COEFF_CACHE[kmax] = c
-                return c
-        except (OSError, ValueError):
-            pass
+    z = load_arrays(cache_file, ("c",))
+    if z is not None:
+        c = z["c"]
+        if c.shape == (22, kmax + 1) and c.dtype == np.float64 and np.all(np.isfinite(c)):
+            _COEFF_CACHE[kmax] = c
+            return c
     c = _compute_coefficients(kmax)
     _COEFF_CACHE[kmax] = c
-    if cache_file is not None:
-        try:
-            cache_file.parent.mkdir(parents=True, exist_ok=True)
-            tmp = cache_file.with_suffix(f".{os.getpid()}.tmp.npy")
-            np.save(tmp, c)
-            os.replace(tmp, cache_file)
-        except OSError:
-            pass
+    save_arrays(cache_file, c=c)
     return c
 
 
 def _cache_path(kmax: int) -> Path | None:
-    """On-disk cache of the coefficients (recomputing them takes ~20 s for kmax = 200)."""
-    if os.environ.get("SDFIBER_NO_COEFF_CACHE"):
-        return None
-    return (
-        Path(__file__).resolve().parent
-        / "__pycache__"
-        / (f"two_sphere_series_v{_CACHE_VERSION}_k{kmax}.npy")
-    )
+    """On-disk cache of the coefficients (recomputing them takes ~20 s for kmax = 200).
+
+    The file name holds :func:`sd.cache.source_key` of this module (the recurrences, the
+    X^C expansion and ``_compute_coefficients`` all live here and import nothing from sd),
+    kmax and the numpy major version, so an edit of the code gives a new file.
+    """
+    key = source_key(Path(__file__),
+                     inputs={"kmax": int(kmax), "numpy": np.__version__.split(".")[0]})
+    return cache_file_path(f"two_sphere_series_k{int(kmax)}", key)
 
 
 def _compute_coefficients(kmax: int) -> np.ndarray:

@@ -66,20 +66,23 @@ came from fits to a few bispherical values and differ by up to 0.011 in tr).
 
 Fast evaluator: :func:`resistance` interpolates a table (cubic spline in u = ln(delta) of the
 regular parts, i.e. the functions minus the singular terms above) built once from the exact
-solver and cached on disk in ``sd/__pycache__``; for delta > 50 it returns the method-of-
-reflections far fields (``far_field``), for delta < 1e-6 the contact forms.
+solver and cached on disk (``sd/__pycache__``, keyed by this module's source, see
+:mod:`sd.cache`); for delta > 50 it returns the method-of-reflections far fields
+(``far_field``), for delta < 1e-6 the contact forms.
 """
 
 from __future__ import annotations
 
 import math
-import os
 from pathlib import Path
 
 import numpy as np
+import scipy
 import scipy.sparse as sps
 import scipy.sparse.linalg as spla
 from scipy.interpolate import CubicSpline
+
+from sd.cache import cache_file, load_arrays, save_arrays, source_key
 
 __all__ = [
     "NAMES",
@@ -449,9 +452,6 @@ def _singular(delta: np.ndarray) -> np.ndarray:
 # ----------------------------------------------------------------------------------------
 # table
 # ----------------------------------------------------------------------------------------
-_TABLE_VERSION = 2
-
-
 def _table_nodes() -> np.ndarray:
     """Spline nodes in u = ln(delta): coarse near contact (regular parts ~ const + delta ln
     delta there), fine for delta ~ 1e-3 .. 50."""
@@ -461,13 +461,20 @@ def _table_nodes() -> np.ndarray:
     return np.concatenate([coarse[:-1], fine])
 
 
-def _cache_path() -> Path | None:
-    """On-disk cache of the table (the cold build solves ~125 bispherical systems)."""
-    if os.environ.get("SDFIBER_NO_COEFF_CACHE"):
-        return None
-    return Path(__file__).resolve().parent / "__pycache__" / (
-        f"sphere_plane_table_v{_TABLE_VERSION}.npz"
-    )
+def _cache_path(u: np.ndarray) -> Path | None:
+    """On-disk cache of the table on the nodes ``u`` (the cold build solves ~125 bispherical
+    systems).
+
+    The file name holds :func:`sd.cache.source_key` of this module (``_build_table``,
+    ``exact`` and the bispherical solver all live here and import nothing from sd), the
+    nodes and the numpy and scipy major versions, so an edit of the code gives a new file.
+    """
+    key = source_key(Path(__file__), inputs={
+        "nodes": np.asarray(u, dtype=float),
+        "numpy": np.__version__.split(".")[0],
+        "scipy": scipy.__version__.split(".")[0],
+    })
+    return cache_file("sphere_plane_table", key)
 
 
 _TABLE: dict[str, object] = {}
@@ -498,27 +505,15 @@ def contact_constants() -> dict[str, float]:
 def _table() -> CubicSpline:
     if "spline" in _TABLE:
         return _TABLE["spline"]  # type: ignore[return-value]
-    path = _cache_path()
-    u = reg = None
-    if path is not None and path.exists():
-        try:
-            with np.load(path) as z:
-                u, reg = z["u"], z["reg"]
-            if not (np.array_equal(u, _table_nodes()) and reg.shape == (u.size, 8)
-                    and np.all(np.isfinite(reg))):
-                u = reg = None
-        except (OSError, ValueError, KeyError):
-            u = reg = None
-    if u is None:
+    u = _table_nodes()
+    path = _cache_path(u)
+    z = load_arrays(path, ("u", "reg"))
+    if z is not None and np.array_equal(z["u"], u) and z["reg"].shape == (u.size, 8) \
+            and z["reg"].dtype == np.float64 and np.all(np.isfinite(z["reg"])):
+        reg = z["reg"]
+    else:
         u, reg = _build_table()
-        if path is not None:
-            try:
-                path.parent.mkdir(parents=True, exist_ok=True)
-                tmp = path.with_suffix(f".{os.getpid()}.tmp.npz")
-                np.savez(tmp, u=u, reg=reg)
-                os.replace(tmp, path)
-            except OSError:
-                pass
+        save_arrays(path, u=u, reg=reg)
     spline = CubicSpline(u, reg, axis=0, bc_type="not-a-knot")
     _TABLE["spline"] = spline
     _TABLE["fit"] = _contact_fit(u, reg)
