@@ -192,6 +192,10 @@ def build_parser() -> argparse.ArgumentParser:
     bsub = bench.add_subparsers(dest="bench_command")
     bl = bsub.add_parser("list", help="list the registered cases")
     bl.set_defaults(func=_bench_list)
+    bsub.add_parser("mutate", add_help=False,
+                    help="apply one-line mutations of the physics code to scratch copies and "
+                         "prove the quick suite catches each (benchmarks/mutate.py; "
+                         "'sdfiber bench mutate --help')")
     br = bsub.add_parser(
         "run",
         help="run cases and write DIR/results.json",
@@ -254,6 +258,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``sdfiber`` console script."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:2] == ["bench", "mutate"]:  # its own parser (benchmarks.mutate)
+        from benchmarks import mutate
+
+        return int(mutate.main(argv[2:]))
     args = build_parser().parse_args(argv)
     try:
         return int(args.func(args))

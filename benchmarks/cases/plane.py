@@ -286,12 +286,17 @@ def fixed_height_period(walls: Any, n: int, yc: float, n_theta: int = 25) -> dic
     return {"theta": th.tolist(), "omega": om.tolist(), "v": v.tolist(), "T": float(T)}
 
 
+#: allowed deviation of a fitted far-field decay exponent from the theoretical one
+DECAY_BAND = 0.5
+
+
 @register(
     "plane_fiber_wall",
     suite="quick",
     solver="sd.PlaneWall (γ̇ = 1), one lubricated fiber held at centroid height L",
-    reference="unbounded lubricated SD period of the same fiber (the wall effect's "
-    "denominator; no independent reference: see plane_fiber_bem)",
+    reference="far-field theory: decay exponents −3 (rotation) and −2 (normal velocity) of "
+    "the reflected stresslet (Blake 1971); the ratios' denominator is the unbounded "
+    "lubricated SD period of the same fiber; the shipped BEM rows: plane_fiber_bem_table",
     description="Fiber above one smooth plane: period ratio against L/2l, normal velocity "
     "against θ, decay with L/2l.",
 )
@@ -320,13 +325,17 @@ def plane_fiber_wall(ctx: RunContext) -> CaseResult:
         p_T = np.polyfit(lx, np.log(np.abs(np.array([rr["ratio"] for rr in fit]) - 1.0)), 1)[0]
         p_V = np.polyfit(lx, np.log(np.abs([rr["v_max"] for rr in fit])), 1)[0]
         metrics.append(Metric(f"a_r={n} decay exponent of T/T_unb − 1 (L/2l ≥ 1)", float(p_T),
-                              -3.0, None, reason="information: a force-free body near a wall "
-                              "feels the reflected stresslet, ∝ L^-3 for its rotation "
-                              "(Ω ∝ ∇u_reflected); fitted"))
+                              -3.0, DECAY_BAND, absolute=True,
+                              reason="far-field theory: a force-free body near a plane feels "
+                              "the reflected stresslet, whose velocity gradient at the body "
+                              "∝ L^-3 turns it (Ω ∝ ∇u_reflected); ± 0.5 (DECAY_BAND): the "
+                              "next reflection, O(L^-4) relative to O(L^-3) at L/2l ≥ 1, "
+                              "bends a fit over L/2l = 1 … 5 by less"))
         metrics.append(Metric(f"a_r={n} decay exponent of max V (L/2l ≥ 1)", float(p_V),
-                              -2.0, None, reason="information: the reflected stresslet's "
-                              "velocity at the body ∝ L^-2 (Blake image of a stresslet); "
-                              "fitted"))
+                              -2.0, DECAY_BAND, absolute=True,
+                              reason="far-field theory: the Blake image of a stresslet moves "
+                              "the body at ∝ L^-2 normal to the wall; ± 0.5 as above "
+                              "(DECAY_BAND)"))
         for rr in rows:
             if rr["a_r"] == n:
                 metrics.append(Metric(f"a_r={n} L/2l={rr['L2l']} T/T_unb", rr["ratio"], 1.0, None,
