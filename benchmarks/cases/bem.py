@@ -45,7 +45,7 @@ def _period(om0: float, om90: float) -> float:
 # ---------------------------------------------------------------------------------------
 @register(
     "bem_sphere",
-    suite="quick",
+    suite="standard",
     solver="reference.bem (single-layer BEM, quadratic gmsh triangles, dense LU)",
     reference="Stokes drag 6π, torque 8π, free spin −γ̇/2, stresslet (20/3)π E (exact)",
     description="unit sphere at mesh levels 1-3, Richardson-extrapolated; observed orders",
@@ -199,7 +199,7 @@ def bem_two_sphere(ctx: RunContext) -> CaseResult:
 @register(
     "bem_chain_quick",
     perf=True,
-    suite="quick",
+    suite="standard",
     solver="reference.bem chain_in_shear; sd.solve (far field, lubricated) compared",
     reference="BEM extrapolated (levels 0-2)",
     description="4-sphere chain, s = 2.05, θ = 0, unbounded shear: BEM accuracy and time, "

@@ -35,7 +35,7 @@ def _run(system: sd.System, strain: float, dt: float, g: float) -> dict[str, Any
 
 @register(
     "suspension_bulk_vs_walls",
-    suite="quick",
+    suite="standard",
     solver="sd: the same random monolayer in the row-wall cell (two fluid layers), between "
     "smooth planes, and in a sheared Lees-Edwards cell (Ewald in the sheared lattice)",
     reference="internal consistency: between smooth planes the wall-force and stresslet η_r "

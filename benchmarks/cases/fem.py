@@ -30,7 +30,7 @@ def _fit_confinement(H: np.ndarray, om: np.ndarray, b: float = 1.0) -> tuple[flo
 # ---------------------------------------------------------------------------------------
 @register(
     "fem_jeffery_ellipse",
-    suite="quick",
+    suite="standard",
     solver="reference.fem (P2-P1 Taylor-Hood, long channel, ellipse at mid-channel)",
     reference="2D Jeffery (1922): dθ/dt = -γ̇(r² sin²θ + cos²θ)/(r²+1) for an ellipse",
     description="ellipse r = 2, 4 at the channel centre: Ω(θ=0, π/2) against H/b, "
@@ -80,7 +80,7 @@ def fem_jeffery_ellipse(ctx: RunContext) -> CaseResult:
 # ---------------------------------------------------------------------------------------
 @register(
     "fem_mesh_convergence",
-    suite="quick",
+    suite="standard",
     solver="reference.fem (P2-P1, isoparametric quadratic gmsh meshes, reaction forces)",
     reference="observed order of Ω against mesh level; theory O(h⁴) (energy error squared)",
     description="Ω of the ellipse (r = 2; full: also r = 4) at θ = 0 and π/2, H = 20, "
@@ -229,7 +229,7 @@ def fem_symmetry_balance(ctx: RunContext) -> CaseResult:
 # ---------------------------------------------------------------------------------------
 @register(
     "fem_long_vs_periodic",
-    suite="quick",
+    suite="standard",
     solver="reference.fem, long channel (Couette ends) vs periodic cell (zero mean ∇p)",
     reference="the two far-field models converge as the cell length L → ∞",
     description="ellipse r = 4 at y = 2, H = 10, θ = π/4: U, V, Ω of the periodic cell "
@@ -269,7 +269,7 @@ def fem_long_vs_periodic(ctx: RunContext) -> CaseResult:
 # ---------------------------------------------------------------------------------------
 @register(
     "fem_period_table",
-    suite="quick",
+    suite="standard",
     solver="reference.fem rotation_period (36 angles, fixed centroid, parallel workers)",
     reference="2D Jeffery period T = 2π(r + 1/r)/γ̇ (ellipse); Bretherton equivalent r_e "
     "for the stadium and the disc chain",

@@ -387,7 +387,7 @@ def plane_fiber_bem(ctx: RunContext) -> CaseResult:
 @register(
     "plane_performance",
     perf=True,
-    suite="quick",
+    suite="standard",
     solver="sd.solve with sd.PlaneWall (lubricated)",
     reference="issue targets: fiber of 8 above a plane <= 5 ms; 200 free spheres <= 0.3 s "
     "(2 cores)",

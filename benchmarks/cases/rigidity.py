@@ -105,7 +105,7 @@ def _step_costs(n: int) -> dict:
 
 @register(
     "rigidity_scheme",
-    suite="quick",
+    suite="standard",
     solver="sd.penalty: the paper's rigidity scheme (free spheres + eq 7 forces + restoring "
     "torques + straight-line correction), Euler; vs sd's exact rigid constraint; unbounded "
     "shear, lubrication",

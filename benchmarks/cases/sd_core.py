@@ -141,7 +141,7 @@ def _start_time(env_extra: dict[str, str]) -> float:
 @register(
     "start_up",
     perf=True,
-    suite="quick",
+    suite="full",
     solver="sd: fresh interpreter, import + first periodic solve with lubrication",
     reference="issue 3 targets: cold start (numba compilation) ≤ 20 s; cached start fast",
     description=(
@@ -177,7 +177,7 @@ def start_up(ctx: RunContext) -> CaseResult:
 @register(
     "performance",
     perf=True,
-    suite="quick",
+    suite="standard",
     solver="sd: periodic monolayer of free spheres, lubrication on",
     reference="targets of issue 3: 0.1 s (N=100), 0.3 s (N=200), 5 s (N=1000) per step",
     description=(

@@ -376,7 +376,32 @@ CLAIM_Z = 2.0
 #: (claim id, suite size) → (recorded outcome, why): measured by the runs of the named
 #: suite size (``size(suite)``); a change of outcome fails the run and is re-argued in
 #: the commit that changes it.
-RECORDED: dict[tuple[str, str], tuple[str, str]] = {}
+RECORDED: dict[tuple[str, str], tuple[str, str]] = {
+    # the quick-size study (half-size cell H = 20, φ = 0.1, 0.3, 20 strain units, one seed;
+    # run by the standard suite), recorded 2026-12-20
+    ("eta-rises-phi", "quick"): (
+        "reproduced", "η_r(0.3) − η_r(0.1) = 0.24-0.35 for every body, z > 20"),
+    ("fibers-above-spheres", "quick"): (
+        "reproduced", "a_r = 2, 4 above spheres at φ = 0.1 and 0.3 (z ≥ 6)"),
+    ("phi-primary", "quick"): (
+        "reproduced", "the rise from φ = 0.1 to 0.3 (≥ 0.24) exceeds the spread between "
+        "bodies at one φ (≤ 0.14)"),
+    ("ar-fades", "quick"): (
+        "not reproduced", "the spread between bodies relative to η_r − 1 stays ~0.3 from "
+        "φ = 0.1 to 0.3: in this whole-gap cell η_r − 1 is dominated by bodies inside the "
+        "exact sphere-plane correction (gap < 4a; suspension_consistency), and at φ ≤ 0.3 "
+        "the fibers have not aligned enough to close the gap"),
+    ("start-high", "quick"): (
+        "partly reproduced", "a_r = 4 starts higher at φ = 0.3 (1.498 vs steady 1.470 ± "
+        "0.010); a_r = 2 does not (1.393 vs 1.389 ± 0.005): its random start relaxes within "
+        "the first 2 strain units"),
+    ("variance-phi", "quick"): (
+        "reproduced", "var(η_r) grows 5-16× from φ = 0.1 to 0.3 for every body and is 5× "
+        "larger for a_r = 4 than a_r = 2 at φ = 0.3"),
+    ("periodicity-lost", "quick"): (
+        "not tested", "20-strain runs hold fewer than two half-periods of the a_r = 4 orbit "
+        "(12.4 strain): a spectrum cannot tell periodic from random there"),
+}
 
 
 def _significant(d: float, sigma: float, n: int) -> bool | None:
@@ -480,7 +505,7 @@ def jhp_strain_period(a_r: int) -> float:
 
 @register(
     "suspension_viscosity_time",
-    suite="quick",
+    suite="standard",
     solver="sd wall cell, random monolayers (spheres, fibers a_r = 2, 4), lubricated, AB2, "
     "paper eq 7 repulsion",
     reference="the paper's Fig 9 (η_r(t) traces); statistics: MSER-5 transient cut, "
@@ -533,7 +558,7 @@ def suspension_viscosity_time(ctx: RunContext) -> CaseResult:
 
 @register(
     "suspension_viscosity_fraction",
-    suite="quick",
+    suite="standard",
     solver="sd wall cell, random monolayers (spheres, fibers a_r = 2, 4), lubricated, AB2, "
     "paper eq 7 repulsion (the runs of suspension_viscosity_time)",
     reference="the paper's Fig 10 (η_r against φ for spheres and a_r = 2, 4)",
@@ -746,7 +771,7 @@ def whole_gap_coefficient(cell: dict[str, float], a_r: int, n_y: int = 10, n_the
 
 @register(
     "suspension_consistency",
-    suite="quick",
+    suite="standard",
     solver="sd wall cell: single bodies and dilute band suspensions (instantaneous solves "
     "and AB2 runs), the study's runs",
     reference="single-body coefficients (η_r − 1)/φ in the same cell; the paper's findings "
@@ -971,7 +996,7 @@ def _perf_system(n_total: int, a_r: int, phi: float = 0.3, seed: int = 7) -> sd.
 @register(
     "suspension_performance",
     perf=True,
-    suite="quick",
+    suite="full",
     solver="sd.solve in the wall cell (H = 40, Lx scaled), random suspension at φ = 0.3, "
     "lubrication, exact wall terms and repulsion",
     reference="issue target: one solve of the default cell with 300 free spheres ≤ 0.5 s "

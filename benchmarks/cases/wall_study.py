@@ -29,6 +29,7 @@ from scipy.integrate import trapezoid
 
 import sd
 from benchmarks.cases.wall_claims import claim_metrics, evaluate
+from benchmarks.cases.walls import dt_convergence_checks
 from benchmarks.registry import CaseResult, Metric, RunContext, register
 from reference import jeffery
 
@@ -224,6 +225,10 @@ def wall_study_convergence(ctx: RunContext) -> CaseResult:
         s = [r[q] for r in by_sp]
         metrics.append(Metric(f"spacing: {q} at 2.5 vs 2", s[1], s[2], None,
                               reason=f"information: spacing 4: {s[0]:.5g}"))
+    # the period's crossings come from the Hermite spline through (θ, Ω), O(Δt⁴), so the
+    # RK4 rule applies to T (the amplitude and F_y extremum are sampled maxima, O(Δt²)
+    # from the sampling alone: information above)
+    metrics += dt_convergence_checks([r["T"] for r in by_dt], list(dts), "a_r=4, L/2l=0.75")
     return CaseResult(metrics=metrics, params={"dt_gamma": list(dts), "spacing": list(spacings)},
                       data={"by_dt": [{k: r[k] for k in ("T", "amplitude", "fy_max", "fy_angle")}
                                       for r in by_dt],

@@ -80,7 +80,7 @@ def cell_period(walls: sd.Walls, n_spheres: int, yc: float) -> float:
 
 @register(
     "wall_cell_z",
-    suite="quick",
+    suite="standard",
     solver="sd wall cell (rows of wall spheres, Ewald, fluid layer), lubricated",
     reference="Couette flow between planes (linear, gamma = 2U/H); unbounded SD period of "
     "the same chain at the measured local shear rate",
@@ -295,7 +295,7 @@ def wall_fiber_far(ctx: RunContext) -> CaseResult:
 @register(
     "wall_cell_performance",
     perf=True,
-    suite="quick",
+    suite="standard",
     solver="sd.solve in the wall cell (H = 40, Lx = 80: 80 wall spheres)",
     reference="issue targets: fiber of 4 <= 0.05 s; 300 free spheres <= 0.5 s (2 cores)",
     description="Wall-clock time of one lubricated solve of the paper's cell.",
@@ -351,14 +351,14 @@ def half_turn_period(walls: sd.Walls, n_spheres: int, yc: float, dt_gamma: float
 
 @register(
     "wall_convergence",
-    suite="quick",
+    suite="standard",
     solver="sd wall cell, one a_r = 4 fiber started upright near the wall (RK4, lubricated)",
     reference="the same run at the finest setting of each parameter (convergence, observed "
     "orders where they exist)",
     description="Period against wall-sphere spacing, Lx, Lz, fluid layer, Δt, Ewald tolerance.",
 )
 def wall_convergence(ctx: RunContext) -> CaseResult:
-    """One parameter at a time about the defaults; quick suite: Δt at L/2l = 0.75 only."""
+    """One parameter at a time about the defaults; standard suite: Δt at L/2l = 0.75 only."""
     n = 4
     two_l = 2.0 * n
     full = ctx.suite == "full"
@@ -463,6 +463,7 @@ def sphere_plane_functions(ctx: RunContext) -> CaseResult:
 @register(
     "wall_fiber_bem",
     suite="full",
+    study=True,
     solver="sd wall cell (bumpy walls, exact sphere-plane correction), chain of 4 at spacing "
     "2.05 held at its centroid height",
     reference="reference.bem.chain_in_shear above one no-slip plane (3D boundary integrals, "
@@ -492,8 +493,12 @@ def wall_fiber_bem(ctx: RunContext) -> CaseResult:
                          "omega_sd_local": om_sd * g / g_loc, "v_sd": v_sd, "v_bem": v_bem})
             metrics.append(Metric(
                 f"Ω/γ̇ L/2l={L2l} θ={math.degrees(th):.0f}°", om_sd, om_bem, None,
-                reason=f"information: SD row walls (nominal γ̇) vs BEM plane wall; with the "
-                f"cell's local γ̇: {om_sd * g / g_loc:.4f}"))
+                reason=f"information (a study): SD row walls (nominal γ̇) vs BEM plane wall, "
+                f"{om_sd / om_bem - 1:+.2%}; with the cell's local γ̇: {om_sd * g / g_loc:.4f} "
+                f"({om_sd * g / g_loc / om_bem - 1:+.2%}). Cause of the difference: the rows "
+                "are not a plane — they slip (γ̇_cell/γ̇ ≈ 0.91) and their apparent no-slip "
+                "surface lies behind the row (wall_models); the smooth-plane model is the one "
+                "checked against the BEM (plane_fiber_bem, plane_fiber_bem_table)"))
             ctx.progress(f"L/2l={L2l} θ={th:.2f}: SD {om_sd:.4f}, BEM {om_bem:.4f}")
     return CaseResult(metrics=metrics, params={"n": n, "spacing": sp, "gamma_local": g_loc},
                       data={"rows": rows})
