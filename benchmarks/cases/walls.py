@@ -23,6 +23,7 @@ from scipy.integrate import trapezoid
 
 import sd
 from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
+from reference import two_sphere
 from sd.solver import solve_configuration
 from sd.walls import DEFAULT_DEPTH, DEFAULT_FLUID_LAYER
 
@@ -266,8 +267,9 @@ def free_sphere_wall(ctx: RunContext) -> CaseResult:
     "wall_fiber_far",
     suite="quick",
     solver="sd wall cell, one lubricated chain at mid-gap (Ω(θ) quadrature)",
-    reference="unbounded lubricated SD period of the same chain at the cell's measured "
-    "local shear rate",
+    reference="the exact rigid doublet (reference.two_sphere) for a_r = 2; unbounded "
+    "lubricated SD period of the same chain at the cell's measured local shear rate "
+    "(consistency)",
     description="Fiber far from the walls: H = 40, 80, 160.",
 )
 def wall_fiber_far(ctx: RunContext) -> CaseResult:
@@ -282,11 +284,23 @@ def wall_fiber_far(ctx: RunContext) -> CaseResult:
             g = local_shear(w, 0.5 * H)
             ratio = cell_period(w, n, 0.5 * H) * g / Tu
             rows.append({"n": n, "gap": H, "ratio": ratio, "gamma_local": g})
+            last = H == gaps[-1]
             metrics.append(Metric(
-                f"T·γ_loc/T_unb a_r={n} H={H:g}", ratio, 1.0, 0.01 if H == gaps[-1] else None,
-                reason="issue: within 1 % at the largest H (walls 80a away; the residual is "
-                "the fiber's z-images at the default Lz, see wall_cell_z)" if H == gaps[-1]
+                f"T·γ_loc/T_unb a_r={n} H={H:g}", ratio, 1.0, 0.01 if last else None,
+                kind="consistency" if last else "value",
+                reason="consistency (sd against sd's own unbounded period): within 1 % at the "
+                "largest H (issue; walls 80a away, the residual is the fiber's z-images at "
+                "the default Lz, see wall_cell_z)" if last
                 else "information: wall effect at smaller H"))
+            if last and n == 2:
+                # independent: the exact rigid doublet from the published two-sphere tables
+                T_ex = two_sphere.doublet_period(1.0)
+                metrics.append(Metric(
+                    f"T·γ_loc a_r=2 H={H:g} vs the exact doublet", ratio * Tu, T_ex, 0.01,
+                    reason="the exact touching doublet (reference.two_sphere: Jeffrey–Onishi "
+                    "functions, contact limit) far from the walls: 1 % as the issue's "
+                    "far-field bound (walls 80a away; SD's own doublet error is 0.02 %, "
+                    "rigid_doublet)"))
         ctx.progress(f"a_r = {n}")
     return CaseResult(metrics=metrics, params={"gaps": list(gaps), "chains": list(chains)},
                       data={"rows": rows})
