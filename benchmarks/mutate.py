@@ -312,11 +312,16 @@ def _commit(root: Path) -> str | None:
     return out.stdout.strip() + ("+dirty" if dirty.stdout.strip() else "")
 
 
-def _environment(scratch: Path, root: Path) -> dict[str, str]:
+def _environment(scratch: Path, root: Path, data_cache: Path | None = None) -> dict[str, str]:
+    """The run's environment: the scratch copy first on the path, a fresh numba cache
+    (numba's cache does not see edits of the modules a kernel calls into, so it is never
+    shared), and the data caches of :mod:`sd.cache` in ``data_cache`` when given (they
+    are keyed by the source that computes them, so a mutated module gets its own key and
+    one folder can serve every mutation), else in the scratch copy."""
     env = dict(os.environ)
     env["PYTHONPATH"] = str(scratch)
     env["NUMBA_CACHE_DIR"] = str(scratch / ".numba_cache")
-    env["SDFIBER_CACHE_DIR"] = str(scratch / ".sdfiber_cache")
+    env["SDFIBER_CACHE_DIR"] = str(data_cache if data_cache else scratch / ".sdfiber_cache")
     env.pop("SDFIBER_NO_COEFF_CACHE", None)
     gd = _git_dir(root)
     if gd:
@@ -344,6 +349,7 @@ def run_mutation(
     timeout: float | None = None,
     python: str = sys.executable,
     keep: Path | None = None,
+    data_cache: Path | None = None,
 ) -> dict[str, Any]:
     """Run the cases ``cases`` (in this order, ``--stop-on-failure``) on a mutated copy.
 
@@ -368,7 +374,7 @@ def run_mutation(
         if mutation is not None:
             lineno, old, new = apply_mutation(mutation, scratch)
             rec.update(line=lineno, original=old.strip(), mutated=new.strip())
-        env = _environment(scratch, root)
+        env = _environment(scratch, root, data_cache)
         out = scratch / ".bench_out"
         # import check first: a mutation that breaks the import is "broke", not a failure
         try:
@@ -497,6 +503,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--baseline", action="store_true",
                    help="first run the unmutated copy (it must pass, else every mutation "
                         "would look caught)")
+    p.add_argument("--fresh-data-cache", action="store_true",
+                   help="a fresh sd.cache folder per mutation (default: one folder under "
+                        "--out shared by all; safe, its files are keyed by their source)")
+    p.add_argument("--resume", action="store_true",
+                   help="keep the records of --out DIR/mutations.json and run only the "
+                        "mutations it lacks")
     p.add_argument("--list", action="store_true", help="list the mutations and exit")
     p.add_argument("--check", action="store_true",
                    help="check that every anchor matches exactly one line, and exit")
@@ -562,10 +574,21 @@ def main(argv: list[str] | None = None) -> int:
         "records": [],
     }
     logs = outdir / "logs" if outdir else None
+    data_cache = None
+    if not args.fresh_data_cache:
+        data_cache = (outdir / "data_cache") if outdir else Path(
+            tempfile.mkdtemp(prefix="sdfiber_mutate_cache_"))
+    if args.resume and outdir and (outdir / "mutations.json").exists():
+        old_doc = json.loads((outdir / "mutations.json").read_text())
+        keep = {r["name"]: r for r in old_doc.get("records", [])}
+        doc["records"] = [keep[m.name] for m in selected if m.name in keep]
+        selected = [m for m in selected if m.name not in keep]
+        print(f"resuming: {len(doc['records'])} records kept, {len(selected)} to run",
+              flush=True)
     if args.baseline:
         print("baseline (unmutated) ...", flush=True)
         base = run_mutation(None, cases, log=logs / "baseline.log" if logs else None,
-                            timeout=args.timeout)
+                            timeout=args.timeout, data_cache=data_cache)
         doc["baseline"] = base
         print(f"  {base['outcome']} in {base['wall_time_s']:.0f} s", flush=True)
         if outdir:
@@ -578,7 +601,7 @@ def main(argv: list[str] | None = None) -> int:
     for i, m in enumerate(selected, 1):
         print(f"[{i}/{len(selected)}] {m.name} ({m.file}) ...", flush=True)
         rec = run_mutation(m, cases, log=logs / f"{m.name}.log" if logs else None,
-                           timeout=args.timeout)
+                           timeout=args.timeout, data_cache=data_cache)
         doc["records"].append(rec)
         how = f" by {rec['caught_by']}: {', '.join(rec['failed_metrics'][:3])}" \
             if rec.get("caught_by") else ""
@@ -587,7 +610,8 @@ def main(argv: list[str] | None = None) -> int:
         if outdir:
             _write(outdir, doc)
     missed = [r["name"] for r in doc["records"] if r["outcome"] not in CAUGHT]
-    print(f"\n{len(selected) - len(missed)} of {len(selected)} mutations caught")
+    n_all = len(doc["records"])
+    print(f"\n{n_all - len(missed)} of {n_all} mutations caught")
     if missed:
         print("not caught: " + ", ".join(missed))
     return 1 if missed else 0
