@@ -286,6 +286,67 @@ def fixed_height_period(walls: Any, n: int, yc: float, n_theta: int = 25) -> dic
     return {"theta": th.tolist(), "omega": om.tolist(), "v": v.tolist(), "T": float(T)}
 
 
+def _block_index(n: int, i: int) -> np.ndarray:
+    """Rows/columns of sphere i in an 11N matrix ordered [U|Ω|E] (F|T|S)."""
+    return np.r_[3 * i + np.arange(3), 3 * n + 3 * i + np.arange(3),
+                 6 * n + 5 * i + np.arange(5)]
+
+
+#: 11×11 block slices: rows U, Ω, E; columns F, T, S
+_ROWS = {"U": slice(0, 3), "Ω": slice(3, 6), "E": slice(6, 11)}
+_COLS = {"F": slice(0, 3), "T": slice(3, 6), "S": slice(6, 11)}
+#: both sides evaluate exact closed forms in double precision (observed ≲ 2e-15); 1e-10
+#: leaves five orders for round-off and is eight orders below any coefficient error
+BLAKE_TOL = 1e-10
+
+
+@register(
+    "plane_blake_blocks",
+    suite="quick",
+    solver="sd.blake.wall_correction (the RPB wall correction of the FTS mobility)",
+    reference="reference.blake.wall_correction_reference: Blake's image system "
+    "differentiated symbolically (sympy), Faxén operators applied exactly",
+    description="Every self and pair block (UF … ES) of the wall correction on random "
+    "configurations above a lower plane and below an upper one.",
+)
+def plane_blake_blocks(ctx: RunContext) -> CaseResult:
+    """Max relative error per block type (self and pair apart), three configurations per
+    side: a wrong sign or coefficient of any term of any block fails."""
+    from reference import blake as rb
+    from sd import blake as sb
+
+    rng = np.random.default_rng(16)
+    worst: dict[str, float] = {}
+    for side, plane_y in ((1, 0.0), (-1, 3.5)):
+        for _ in range(3):
+            n = 4
+            x = np.c_[rng.uniform(-4.0, 4.0, n), np.zeros(n), rng.uniform(-2.0, 2.0, n)]
+            # heights 1.05 … 5 above (side 1) or below (side -1) the plane, spheres apart
+            while True:
+                x[:, 1] = plane_y + side * rng.uniform(1.05, 5.0, n)
+                d = np.linalg.norm(x[:, None] - x[None], axis=-1) + 10 * np.eye(n)
+                if d.min() >= 2.05:
+                    break
+                x[:, 0] = rng.uniform(-4.0, 4.0, n)
+            ref = rb.wall_correction_reference(x, plane_y, side)
+            got = sb.wall_correction(x, plane_y, side)
+            for a in range(n):
+                for b in range(n):
+                    ia, ib = _block_index(n, a), _block_index(n, b)
+                    R, G = ref[np.ix_(ia, ib)], got[np.ix_(ia, ib)]
+                    for rk, rs in _ROWS.items():
+                        for ck, cs in _COLS.items():
+                            scale = np.abs(R[rs, cs]).max()
+                            key = f"{'self' if a == b else 'pair'} {rk}{ck}"
+                            err = (np.abs(G[rs, cs] - R[rs, cs]).max() / scale if scale > 0
+                                   else np.abs(G[rs, cs]).max())
+                            worst[key] = max(worst.get(key, 0.0), float(err))
+    metrics = [Metric(f"{k}: max relative block error", v, 0.0, BLAKE_TOL, absolute=True,
+                      reason="independent symbolic derivation of the same image system; "
+                      "round-off only (BLAKE_TOL)") for k, v in sorted(worst.items())]
+    return CaseResult(metrics=metrics, params={"configurations": 6, "spheres": 4})
+
+
 #: allowed deviation of a fitted far-field decay exponent from the theoretical one
 DECAY_BAND = 0.5
 
