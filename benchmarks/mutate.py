@@ -289,6 +289,35 @@ def order_cases(names: list[str], timings: dict[str, float]) -> list[str]:
     return timed + [n for n in names if n not in timings]
 
 
+#: Quick cases that exercise a module most directly, run first for mutations of that
+#: module.  Only the order changes (every quick case still runs until one fails), but
+#: each mutation pays a cold numba compile per kernel it reaches, so the likely catcher
+#: first saves most of a run.
+FIRST_BY_FILE: dict[str, tuple[str, ...]] = {
+    "sd/blake.py": ("plane_blake_blocks", "plane_sphere_wall"),
+    "sd/sphere_plane.py": ("sphere_plane_functions", "free_sphere_wall"),
+    "sd/walls.py": ("free_sphere_wall", "plane_sphere_wall", "wall_cell_empty"),
+    "sd/plane.py": ("plane_spd", "plane_two_walls", "plane_sphere_wall"),
+    "sd/slab.py": ("plane_two_walls", "plane_spd"),
+    "sd/ewald.py": ("ewald_hasimoto", "ewald_splitting", "lees_edwards_supercell"),
+    "sd/resistance_functions.py": ("bispherical_two_sphere", "two_sphere_resistance"),
+    "sd/lubrication.py": ("rigid_doublet", "two_sphere_resistance", "free_pair_shear"),
+    "sd/mobility.py": ("two_sphere_mobility", "jeffery_unbounded"),
+    "sd/rigid.py": ("monolayer_reduction", "rigid_doublet", "jeffery_unbounded"),
+    "sd/observables.py": ("plane_cell_viscosity", "wall_cell_empty"),
+    "sd/solver.py": ("wall_cell_empty", "plane_cell_viscosity"),
+    "sd/forces.py": ("repulsion_pair_forces",),
+    "sd/lees_edwards.py": ("lees_edwards_supercell",),
+    "sd/integrate.py": ("timestep_convergence",),
+}
+
+
+def cases_for(mutation: Mutation | None, cases: list[str]) -> list[str]:
+    """``cases`` with the likely catchers of ``mutation`` (FIRST_BY_FILE) moved first."""
+    first = [c for c in FIRST_BY_FILE.get(mutation.file, ()) if c in cases] if mutation else []
+    return first + [c for c in cases if c not in first]
+
+
 # ----------------------------------------------------------------------------------------
 # one run
 # ----------------------------------------------------------------------------------------
@@ -600,7 +629,7 @@ def main(argv: list[str] | None = None) -> int:
             return 1
     for i, m in enumerate(selected, 1):
         print(f"[{i}/{len(selected)}] {m.name} ({m.file}) ...", flush=True)
-        rec = run_mutation(m, cases, log=logs / f"{m.name}.log" if logs else None,
+        rec = run_mutation(m, cases_for(m, cases), log=logs / f"{m.name}.log" if logs else None,
                            timeout=args.timeout, data_cache=data_cache)
         doc["records"].append(rec)
         how = f" by {rec['caught_by']}: {', '.join(rec['failed_metrics'][:3])}" \

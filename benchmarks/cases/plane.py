@@ -475,3 +475,44 @@ def plane_performance(ctx: RunContext) -> CaseResult:
         Metric("200 spheres solve", t_many, 0.3, 0.0, bound=True, unit="s", timing=True,
                reason="issue target"),
     ], params={"n_many": 200}, data={})
+
+
+@register(
+    "plane_cell_viscosity",
+    suite="quick",
+    solver="sd.Walls(model='plane'): η_r from the particle stress and from the wall force",
+    reference="Einstein's stresslet S = (20/3)πμa³E of a sphere far from the walls; the "
+    "reciprocal theorem (wall-force excess = particle stress, force-free bodies)",
+    description="One sphere at mid-gap of H = 200: η_r − 1 against Einstein; a fiber of 4 "
+    "near a plane: the wall-force and particle-stress η_r equal.",
+)
+def plane_cell_viscosity(ctx: RunContext) -> CaseResult:
+    """η_r of the smooth-plane cell: Einstein and the reciprocal theorem."""
+    H = 200.0
+    w = sd.Walls(gap=H, model="plane")
+    st = sd.solve(sd.System(spheres=[sd.Sphere((0.5 * w.length, 0.5 * H))], walls=w))
+    # S_xy = (20/3)π E_xy with E_xy = γ̇/2; η_r − 1 = S_xy / (γ̇ H A_W) (μ = a = 1)
+    einstein = (10.0 / 3.0) * math.pi / (H * w.area)
+    metrics = [
+        Metric("one sphere at mid-gap, H = 200: η_r − 1 (particle stress)",
+               st.viscosity_stresslet - 1.0, einstein, 1e-4,
+               reason="Einstein's stresslet; the walls 100a away change it by O((a/h)³) = "
+               "1e-6 relative: 1e-4 is two orders above that and thirty times below a 0.3 % "
+               "error of the stresslet's normalisation"),
+        Metric("one sphere at mid-gap, H = 200: η_r − 1 (wall force)",
+               st.viscosity - 1.0, einstein, 1e-4,
+               reason="the same: the wall force's excess over the Couette stress is the "
+               "particle stress (reciprocal theorem), so Einstein bounds it alike"),
+    ]
+    w40 = sd.Walls(gap=40.0, model="plane")
+    for th in (0.0, math.pi / 4, 1.2):
+        s = sd.solve(sd.System(fibers=[sd.Fiber(4, (0.5 * w40.length, 12.0), th)], walls=w40))
+        metrics.append(Metric(
+            f"fiber of 4 at y = 12, θ = {math.degrees(th):.0f}°: (η_wall − 1)/(η_S − 1)",
+            (s.viscosity - 1.0) / (s.viscosity_stresslet - 1.0), 1.0, 1e-8,
+            kind="consistency",
+            reason="consistency (two sd quantities, a theorem between them): for force- and "
+            "torque-free bodies between planes in Couette flow the reciprocal theorem makes "
+            "the wall shear force's excess equal the bodies' stresslet (incl. the force "
+            "dipole of a fiber's spheres); round-off only"))
+    return CaseResult(metrics=metrics, params={"H": H, "area": w.area})

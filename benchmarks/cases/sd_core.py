@@ -330,3 +330,59 @@ def resistance_spd(ctx: RunContext) -> CaseResult:
         params={"configurations": 6, "spheres": 24, "min_centre_distance": 2.001,
                 "box": [L, L, 12.0]},
     )
+
+
+@register(
+    "repulsion_pair_forces",
+    suite="quick",
+    solver="sd.forces.repulsion_forces (paper eq 7), with the pair virial",
+    reference="eq 7 written out by hand: F = F0 τ e^{−τε}/(1 − e^{−τε}) along the centre "
+    "line, Newton's third law, the virial Σ r_αβ ⊗ F_αβ",
+    description="Three spheres of different bodies at known gaps, and one near a plane: "
+    "forces, action-reaction and virial against the closed form.",
+)
+def repulsion_pair_forces(ctx: RunContext) -> CaseResult:
+    """A triangle of spheres (gaps 0.01, 0.03, 0.03), two of them 0.05 above the plane."""
+    from sd.forces import Repulsion, repulsion_forces
+
+    rep = Repulsion(F0=0.01, tau=100.0, walls=True)
+    unit = 6.0 * math.pi  # 6πμa·U with U = 1
+    x = np.array([[0.0, 1.05], [2.01, 1.05], [1.0, 1.05 + math.sqrt(2.03**2 - 1.0)]])
+    body = np.array([0, 1, 2])
+    f, W = repulsion_forces(x, body, rep, unit, planes=(0.0,), virial=True)
+
+    def law(gap: float) -> float:
+        e = math.exp(-rep.tau * gap)
+        return unit * rep.F0 * rep.tau * e / (1.0 - e)
+
+    f_ref = np.zeros((3, 2))
+    W_ref = np.zeros((2, 2))
+    for i in range(3):
+        for j in range(i + 1, 3):
+            d = x[i] - x[j]
+            r = math.hypot(*d)
+            fij = law(r - 2.0) * d / r  # on i, away from j
+            if r - 2.0 < rep.gap_cutoff:
+                f_ref[i] += fij
+                f_ref[j] -= fij
+                W_ref += np.outer(d, fij)
+    for i in range(3):  # the plane y = 0 pushes up
+        gap = x[i, 1] - 1.0
+        if gap < rep.gap_cutoff:
+            f_ref[i, 1] += law(gap)
+    scale = np.abs(f_ref).max()
+    return CaseResult(metrics=[
+        Metric("forces: max |F − F_eq7| / max |F|", float(np.abs(f - f_ref).max() / scale),
+               0.0, 1e-12, absolute=True,
+               reason="the same closed form in double precision: round-off only"),
+        Metric("virial: max |W − W_ref| / max |W_ref|",
+               float(np.abs(W - W_ref).max() / np.abs(W_ref).max()), 0.0, 1e-12,
+               absolute=True, reason="Σ r_αβ ⊗ F_αβ by hand: round-off only"),
+        Metric("action-reaction: |Σ pair forces| / max |F|",
+               float(np.abs((f - np.array([[0.0, law(x[i, 1] - 1.0)]
+                                           if x[i, 1] - 1.0 < rep.gap_cutoff else [0.0, 0.0]
+                                           for i in range(3)])).sum(0)).max() / scale),
+               0.0, 1e-12, absolute=True,
+               reason="Newton's third law: the pair forces sum to zero (the plane's "
+               "reaction removed); round-off only"),
+    ], params={"F0": rep.F0, "tau": rep.tau, "gaps": [0.01, 0.03, 0.03]})
