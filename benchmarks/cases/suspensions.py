@@ -911,6 +911,20 @@ def suspension_consistency(ctx: RunContext) -> CaseResult:
             f"{coeffs[a]['k_uniform'] / k_mid:.2f}× (uniform θ) a sphere's per sphere "
             f"volume; compared on the fresh band suspensions' dilute limits (above); σ floor "
             f"{DILUTE_REL_TOL:.0%} of the sphere coefficient (the line's residual pair term)."))
+    # the paper's Fig 8b: dilute η_r(t) periodic with the rotation and close to 1.  The
+    # "close to 1, as one body predicts" half is the sheared-band dilute limit above; the
+    # periodicity half needs more than the band runs' two half-orbits (not tested)
+    from benchmarks.registry import claim_metric
+
+    dil = [m for m in metrics if "sheared band over whole orbits" in m.name]
+    ok = bool(dil) and all(m.passed for m in dil)
+    metrics.append(claim_metric(
+        "dilute-periodic", "rows", "partly reproduced" if ok else "not reproduced",
+        "partly reproduced",
+        "the dilute fibers' η_r − 1 over whole orbits equals one fiber's orbit average "
+        "(the sheared-band dilute limits above pass); its periodicity is not tested: the "
+        "band runs span two half-orbits, too few for a spectrum",
+        detail=", ".join(f"{m.name}: {m.value:.4f} vs {m.reference_value:.4f}" for m in dil)))
     k_gap = {a: whole_gap_coefficient(scell, a) for a in BODIES}
     gap_txt = ", ".join(f"{_label(a)} {k_gap[a]:.3f}" for a in BODIES)
     for a in (2, 4):
