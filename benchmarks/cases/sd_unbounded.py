@@ -113,12 +113,41 @@ def jeffery_unbounded(ctx: RunContext) -> CaseResult:
             "sd_far": np.interp(t[sub], traj.t, traj.fiber_angle[:, 0]).tolist(),
             "jeffery_hp": jeffery.angle(t[sub], r_hp, 1.0, math.pi / 2).tolist(),
         }
+    metrics += _far_claims(data)
     return CaseResult(
         metrics=metrics,
         params={"aspect_ratios": list(ASPECT_RATIOS), "dt": dt, "method": "rk4",
                 "shear_rate": 1.0, "lubrication": [False, True]},
         data=data,
     )
+
+
+#: "very close to Jeffery's orbit" (paper §3.1): within 5 %, the scatter Harris & Pitman's
+#: correlation itself has against their cylinders, fixed before any run
+FAR_JEFFERY_TOL = 0.05
+
+
+def _far_claims(data: dict) -> list[Metric]:
+    """The paper's far-field claims (Figs 3-4) on the unbounded lubricated chains."""
+    from benchmarks.registry import claim_metric
+
+    dev = [t / h - 1.0 for t, h in zip(data["T_sd_lub"], data["T_hp"], strict=True)]
+    ok = [abs(d) <= FAR_JEFFERY_TOL for d in dev]
+    found = "reproduced" if all(ok) else ("partly reproduced" if any(ok) else "not reproduced")
+    txt = ", ".join(f"a_r={a}: {d:+.1%}" for a, d in zip(data["a_r"], dev, strict=True))
+    return [
+        claim_metric("far-jeffery", "unbounded", found, "reproduced",
+                     "unbounded lubricated chains (the large-gap limit) follow Jeffery with "
+                     "Harris-Pitman's r_e within the correlation's 5 % (FAR_JEFFERY_TOL); at "
+                     "the row cell's nominal shear rate they do not (period-rise, wall_study)",
+                     detail=txt),
+        claim_metric("far-discrepancy-ends", "unbounded", "not tested", "not tested",
+                     "the cause (blunt cylinders vs rounded chain ends) needs blunt and "
+                     "rounded bodies of one a_r in one solver; the FEM tables have an ellipse "
+                     "and a stadium, no blunt rectangle. The discrepancy itself is measured: "
+                     "r_e of the chains vs Harris-Pitman in this case's data",
+                     detail=txt),
+    ]
 
 
 @register(
