@@ -10,20 +10,19 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import matplotlib.pyplot as plt
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from report.figures import figure_for, save_figure, section_text_for  # noqa: E402
+from report.figures import figure_for, save_figure, section_text_for
+from report.style import legend, panels
 
 
 @figure_for("bem_sphere")
 def sphere_convergence(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """|relative error| of the sphere quantities against the number of unknowns."""
     rows = case["data"]["table"]
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, axes = panels(1, 1, width=6.4, height=4.0)
+    ax = axes[0][0]
     for q in dict.fromkeys(r["quantity"] for r in rows):
         s = [r for r in rows if r["quantity"] == q]
         n = np.array([r["n_unknowns"] for r in s], float)
@@ -31,9 +30,9 @@ def sphere_convergence(case: dict[str, Any], outdir: Path) -> list[tuple[str, st
         ax.loglog(n, e, "o-", label=q)
     n = np.array([300.0, 2500.0])
     ax.loglog(n, 4e-4 * (n / 300.0) ** -2.0, "k--", lw=0.8, label="∝ N⁻² = h⁴")
-    ax.set_xlabel("unknowns (z-symmetric half)")
-    ax.set_ylabel("|relative error|")
-    ax.legend(fontsize=7)
+    ax.set_xlabel("unknowns (z-symmetric half) [–]")
+    ax.set_ylabel("|relative error| [–]")
+    legend(ax)
     ax.set_title("BEM sphere: mesh convergence")
     return [(save_figure(fig, outdir, "bem_sphere_convergence.png"),
              "Relative error of the BEM sphere (drag, torque, free spin, stresslet) against "
@@ -52,8 +51,7 @@ def sd_vs_bem(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     out = []
     for key, title, fname in (("T", "period γ̇T", "bem_sd_period_error.png"),
                               ("om0", "Ω(θ = 0)", "bem_sd_omega0_error.png")):
-        fig, ax = plt.subplots(figsize=(6, 4.2))
-        cmap = plt.get_cmap("viridis")
+        fig, axes = panels(2, 1, width=10.0, height=3.6, sharey=True)
         for i, n in enumerate(Ns):
             s = sorted((r for r in rows if r["N"] == n), key=lambda r: r["gap"])
             gap = np.array([r["gap"] for r in s])
@@ -65,14 +63,15 @@ def sd_vs_bem(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
                 ref = np.array([r["bem"][0] for r in s])
                 lub = np.array([r["sd_lub"][0] for r in s]) / ref - 1
                 ff = np.array([r["sd_ff"][0] for r in s]) / ref - 1
-            c = cmap(i / max(1, len(Ns) - 1))
-            ax.semilogx(gap, 100 * lub, "o-", color=c, label=f"N={n} lubricated")
-            ax.semilogx(gap, 100 * ff, "s--", color=c, label=f"N={n} far field", alpha=0.8)
-        ax.axhline(0.0, color="k", lw=0.6)
-        ax.set_xlabel("gap s − 2 (sphere radii)")
-        ax.set_ylabel(f"SD error in {title} vs BEM (%)")
-        ax.legend(fontsize=6, ncol=2)
-        ax.set_title(f"SD against BEM: {title}")
+            c = plt.get_cmap("viridis")(i / max(1, len(Ns) - 1) * 0.9)
+            axes[0][0].semilogx(gap, 100 * lub, "o-", color=c, label=f"N = {n}")
+            axes[0][1].semilogx(gap, 100 * ff, "s--", color=c, label=f"N = {n}")
+        for ax, what in zip(axes[0], ("with lubrication", "far field only"), strict=True):
+            ax.axhline(0.0, color="k", lw=0.6)
+            ax.set_xlabel("gap s − 2 [a]")
+            ax.set_title(f"SD {what} against BEM: {title}")
+        axes[0][0].set_ylabel(f"SD error in {title} vs BEM [%]")
+        legend(axes[0][1])
         out.append((save_figure(fig, outdir, fname),
                     f"Signed relative error of SD in {title} against the extrapolated BEM "
                     "reference for straight rigid chains in unbounded shear, against the gap; "

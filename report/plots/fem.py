@@ -6,21 +6,12 @@ import math
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import numpy as np
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from report.figures import figure_for, save_figure, section_text_for
+from report.style import legend, panels
 
-from report.figures import figure_for, section_text_for  # noqa: E402
-
-
-def _save(fig, outdir: Path, name: str) -> str:
-    outdir.mkdir(parents=True, exist_ok=True)
-    fig.tight_layout()
-    fig.savefig(outdir / name, dpi=120)
-    plt.close(fig)
-    return name
+_save = save_figure
 
 
 def _lab(th: float) -> str:
@@ -31,7 +22,8 @@ def _lab(th: float) -> str:
 def jeffery_confinement(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """|Ω/Ω_J − 1| against b/H (log–log) with the (b/H)² guide."""
     rows = case["data"]["table"]
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, axes = panels(1, 1, width=6.4, height=4.0)
+    ax = axes[0][0]
     for r in sorted({t["r"] for t in rows}):
         for th in sorted({t["theta"] for t in rows}):
             s = [t for t in rows if t["r"] == r and t["theta"] == th]
@@ -40,9 +32,9 @@ def jeffery_confinement(case: dict[str, Any], outdir: Path) -> list[tuple[str, s
             ax.loglog(h, e, "o-", label=f"r={r:g}, {_lab(th)}")
     h = np.array([1 / 160, 1 / 10])
     ax.loglog(h, 8 * h**2, "k--", lw=0.8, label="∝ (b/H)²")
-    ax.set_xlabel("b/H (b = half-length)")
-    ax.set_ylabel("|Ω/Ω_Jeffery − 1|")
-    ax.legend(fontsize=8)
+    ax.set_xlabel("confinement b/H (b = half-length) [–]")
+    ax.set_ylabel("|Ω/Ω_Jeffery − 1| [–]")
+    legend(ax)
     ax.set_title("Ellipse at mid-channel: confinement error")
     return [(_save(fig, outdir, "fem_jeffery_confinement.png"),
              "Relative deviation of the FEM ellipse's Ω from 2D Jeffery at mid-channel "
@@ -53,7 +45,8 @@ def jeffery_confinement(case: dict[str, Any], outdir: Path) -> list[tuple[str, s
 def mesh_convergence(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """Ω error against the number of DOFs."""
     rows = case["data"]["table"]
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, axes = panels(1, 1, width=6.4, height=4.0)
+    ax = axes[0][0]
     for r in sorted({t["r"] for t in rows}):
         for th in sorted({t["theta"] for t in rows}):
             s = [t for t in rows if t["r"] == r and t["theta"] == th][:-1]
@@ -62,9 +55,9 @@ def mesh_convergence(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]
             ax.loglog(n, e, "o-", label=f"r={r:g}, {_lab(th)}")
     n = np.array([3e3, 1e5])
     ax.loglog(n, 3e-4 * (n / 3e3) ** -2.0, "k--", lw=0.8, label="∝ N⁻² = h⁴")
-    ax.set_xlabel("unknowns N")
-    ax.set_ylabel("|Ω − Ω_Richardson|")
-    ax.legend(fontsize=8)
+    ax.set_xlabel("unknowns N [–]")
+    ax.set_ylabel("|Ω − Ω_Richardson| [γ̇]")
+    legend(ax)
     ax.set_title("Mesh convergence of the reaction torque")
     return [(_save(fig, outdir, "fem_mesh_convergence.png"),
              "Error of Ω against the number of unknowns (levels √2 apart in h): O(h⁴).")]
@@ -75,13 +68,14 @@ def long_vs_periodic(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]
     """Periodic-minus-long differences against the cell length."""
     d = case["data"]
     L = np.array(d["L"])
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, axes = panels(1, 1, width=6.4, height=4.0)
+    ax = axes[0][0]
     for k, lab in (("dOmega", "ΔΩ"), ("dU", "ΔU"), ("dV", "ΔV")):
         ax.loglog(L, np.abs(d[k]), "o-", label=f"|{lab}|")
     ax.loglog(L, np.abs(d["dOmega"][0]) * L[0] / L, "k--", lw=0.8, label="∝ 1/L")
-    ax.set_xlabel("periodic cell length L (half-lengths)")
-    ax.set_ylabel("periodic − long channel")
-    ax.legend(fontsize=8)
+    ax.set_xlabel("periodic cell length L [half-lengths]")
+    ax.set_ylabel("|periodic − long channel| [γ̇ or γ̇b]")
+    legend(ax)
     ax.set_title("Far-field models: ellipse r=4, y=2, H=10, θ=π/4")
     return [(_save(fig, outdir, "fem_long_vs_periodic.png"),
              "Difference between the periodic cell and the long channel decays as 1/L.")]
@@ -90,17 +84,16 @@ def long_vs_periodic(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]
 @figure_for("fem_period_table")
 def period_table(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """Ω(θ) tables at mid-channel against the Jeffery law of each body's r_e."""
-    from reference import jeffery
-
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, axes = panels(1, 1, width=6.4, height=4.0)
+    ax = axes[0][0]
     th = np.linspace(0, math.pi, 200)
     for sh, d in case["data"].items():
         ax.plot(np.degrees(d["theta"]), d["Omega"], "o", ms=3,
                 label=f"{sh} (r_e={d['r_e']:.3f})")
-        ax.plot(np.degrees(th), jeffery.angular_velocity(th, d["r_e"]), "k-", lw=0.6)
-    ax.set_xlabel("θ (deg)")
-    ax.set_ylabel("Ω = dθ/dt (γ̇ = 1)")
-    ax.legend(fontsize=8)
+        ax.plot(np.degrees(th), -(d["r_e"] ** 2 * np.sin(th) ** 2 + np.cos(th) ** 2) / (d["r_e"] ** 2 + 1), "k-", lw=0.6)
+    ax.set_xlabel("θ [deg]")
+    ax.set_ylabel("Ω = dθ/dt [γ̇]")
+    legend(ax)
     ax.set_title("36-angle tables, H = 160 half-lengths")
     return [(_save(fig, outdir, "fem_period_table.png"),
              "FEM Ω(θ) (dots) and the Jeffery law with the fitted r_e (lines).")]
@@ -111,34 +104,36 @@ def near_wall(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """2D analogues of paper Figs 4, 5 (oscillation), 6 and 7."""
     rows = case["data"]["rows"]
     out = []
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, axes = panels(1, 1, width=6.4, height=4.0)
+    ax = axes[0][0]
     for ar in sorted({r["a_r"] for r in rows}):
         s = [r for r in rows if r["a_r"] == ar]
         ax.plot([r["L_over_2l"] for r in s], [r["period"] for r in s], "o-", label=f"a_r={ar}")
-    ax.set_xlabel("L/2l (centroid height / body length)")
-    ax.set_ylabel("period γ̇T (fixed centroid height)")
-    ax.legend(fontsize=8)
+    ax.set_xlabel("L/2l (centroid height/body length) [–]")
+    ax.set_ylabel("period γ̇T (fixed centroid height) [–]")
+    legend(ax)
     ax.set_title("Disc chains near a wall (H = 40 disc radii)")
     out.append((_save(fig, outdir, "fem_near_wall_period.png"),
                 "Period against L/2l (2D analogue of paper Fig 4)."))
     for key, ylab, name, cap in (
-        ("lift_bottom", "lift on the lower wall F_y", "fem_near_wall_lift.png",
+        ("lift_bottom", "lift on the lower wall F_y [μγ̇b]", "fem_near_wall_lift.png",
          "Body-induced lift on the lower wall against θ (2D analogue of Fig 6)."),
-        ("torque_bottom", "torque on the lower wall (local part)",
+        ("torque_bottom", "torque on the lower wall (local) [μγ̇b²]",
          "fem_near_wall_torque.png",
          "Moment about the centroid of the body-induced lower-wall traction, without the "
          "far-field pressure plateau ±Δp/2 (2D analogue of Fig 7)."),
-        ("V", "centroid drift velocity V", "fem_near_wall_V.png",
+        ("V", "centroid drift velocity V [γ̇b]", "fem_near_wall_V.png",
          "Drift velocity V(θ) normal to the wall (pole vaulting, Fig 5)."),
     ):
-        fig, ax = plt.subplots(figsize=(5.5, 4))
+        fig, axes = panels(1, 1, width=6.4, height=4.0)
+        ax = axes[0][0]
         for r in rows:
             if r["L_over_2l"] == min(x["L_over_2l"] for x in rows if x["a_r"] == r["a_r"]):
                 ax.plot(np.degrees(r["theta"]), r[key], "o-", ms=3,
                         label=f"a_r={r['a_r']}, L/2l={r['L_over_2l']}")
-        ax.set_xlabel("θ (deg)")
+        ax.set_xlabel("θ [deg]")
         ax.set_ylabel(ylab)
-        ax.legend(fontsize=7)
+        legend(ax)
         out.append((_save(fig, outdir, name), cap))
     return out
 
@@ -147,7 +142,8 @@ def near_wall(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
 def sd_comparison(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """Equivalent aspect ratios of the FEM bodies and the SD chains against a_r."""
     d = case["data"]
-    fig, ax = plt.subplots(figsize=(5.5, 4))
+    fig, axes = panels(1, 1, width=6.4, height=4.0)
+    ax = axes[0][0]
     for sh in ("ellipse", "stadium", "disc_chain"):
         s = [r for r in d["fem"] if r["shape"] == sh]
         ax.plot([r["a_r"] for r in s], [r["r_e"] for r in s], "o-", label=f"FEM 2D {sh}")
@@ -156,9 +152,9 @@ def sd_comparison(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
                 label="SD 3D sphere chain")
         ax.plot([r["a_r"] for r in d["sd"]], [r["r_e_harris_pitman"] for r in d["sd"]],
                 "k--", label="Harris-Pitman 1.14 a_r^0.844")
-    ax.set_xlabel("a_r")
-    ax.set_ylabel("equivalent Jeffery r_e")
-    ax.legend(fontsize=8)
+    ax.set_xlabel("aspect ratio a_r [–]")
+    ax.set_ylabel("equivalent Jeffery r_e [–]")
+    legend(ax)
     return [(_save(fig, outdir, "fem_sd_comparison.png"),
              "Equivalent aspect ratio from the period, far from walls: 2D FEM bodies "
              "(H → ∞) and 3D SD chains (unbounded).")]
