@@ -128,10 +128,19 @@ def _overlapping(texts: list[Any], renderer: Any, horizontal: bool) -> bool:
     return False
 
 
+def _renderer(fig: Figure) -> Any:
+    """Draw ``fig`` and return its Agg renderer (re-attaching a canvas to a closed figure)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    if not hasattr(fig.canvas, "get_renderer"):
+        FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    return fig.canvas.get_renderer()
+
+
 def tidy_ticks(fig: Figure) -> None:
     """Remove tick-label overlaps: drop minor labels of log axes, then thin crowded axes."""
-    fig.canvas.draw()
-    renderer = fig.canvas.get_renderer()
+    renderer = _renderer(fig)
     changed = False
     for ax in fig.axes:
         for axis, horizontal in ((ax.xaxis, True), (ax.yaxis, False)):
@@ -234,8 +243,7 @@ def figure_problems(fig: Figure, name: str = "") -> list[str]:
     """Every breach of the module's standards in ``fig`` (empty when it meets them)."""
     out: list[str] = []
     tag = f"{name}: " if name else ""
-    fig.canvas.draw()
-    renderer = fig.canvas.get_renderer()
+    renderer = _renderer(fig)
     w, _ = fig.get_size_inches()
     if w < MIN_WIDTH_IN - 1e-6:
         out.append(f"{tag}figure {w:.2f} in wide (< {MIN_WIDTH_IN})")

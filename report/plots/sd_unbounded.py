@@ -11,9 +11,9 @@ from report.figures import figure_for
 from report.style import legend, panels, save_figure
 
 
-@figure_for("jeffery_unbounded")
+@figure_for("jeffery_unbounded", paper="Fig 3")
 def theta_vs_time(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
-    """θ(t) of SD chains against Jeffery with the Harris–Pitman r_e."""
+    """θ(t) of SD chains against Jeffery with the Harris–Pitman r_e (Fig 3's far limit)."""
     th = case["data"]["theta"]
     fig, axes = panels(len(th), 1, sharey=True, height=3.4)
     axes = axes[0]
@@ -27,7 +27,13 @@ def theta_vs_time(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     axes[0].set_ylabel(r"$\theta$ [rad]")
     legend(axes[-1])
     name = save_figure(fig, outdir, "jeffery_theta.png")
+    return [(name, "Far-field limit of the paper's Fig 3: θ(t) of rigid sphere chains in "
+             "unbounded shear (SD) against Jeffery's orbit with r_e = 1.14 a_r^0.844")]
 
+
+@figure_for("jeffery_unbounded", paper="Fig 4")
+def period_vs_ar(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
+    """Unbounded period against a_r: SD, Jeffery + Harris–Pitman, Jeffery + Cox."""
     d = case["data"]
     fig, axes = panels(1, 1, width=6.4, height=3.4)
     ax = axes[0][0]
@@ -40,12 +46,8 @@ def theta_vs_time(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     ax.set_ylabel(r"period $\dot\gamma T$ [–]")
     legend(ax)
     name2 = save_figure(fig, outdir, "jeffery_period.png")
-    return [
-        (name, "θ(t) of rigid sphere chains (SD) against Jeffery's orbit with "
-         "r_e = 1.14 a_r^0.844"),
-        (name2, "Rotation period against aspect ratio: SD, Jeffery + Harris–Pitman, "
-         "Jeffery + Cox"),
-    ]
+    return [(name2, "Far-field limit of the paper's Fig 4: rotation period against aspect "
+             "ratio in unbounded shear — SD, Jeffery + Harris–Pitman, Jeffery + Cox")]
 
 
 @figure_for("timestep_convergence")
