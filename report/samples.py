@@ -108,9 +108,9 @@ def _wall_run(a_r: int, L2l: float, model: str = "spheres") -> dict[str, Any]:
 
 
 def _wall_study() -> dict[str, Any]:
-    runs = [_wall_run(a, p) for a in (2, 4) for p in (0.75, 5.0)]
-    claims = [{"paper": "a_r=4: the centroid pole-vaults near the wall (Fig 5)",
-               "found": "y amplitude 0.19a", "agree": "yes"}]
+    runs = [_wall_run(a, p) for a in (2, 4) for p in (0.75, 1.0, 2.5, 5.0)]
+    claims = [{"claim_id": "pole-vault", "cell": "rows", "a_r": 4, "found": "reproduced",
+               "detail": "centroid amplitude 0.19a near vs 0.01a far"}]
     return {"runs": runs, "claims": claims}
 
 
@@ -120,7 +120,8 @@ def _wall_models() -> dict[str, Any]:
               "amp_plane": 0.1, "drift_rows": 0.0, "drift_plane": 0.0, "eta_rows": 1.003,
               "eta_plane": 1.002, "eta_angle_rows": 45.0, "eta_angle_plane": 40.0}
              for p in (0.75, 5.0)]
-    c = [{"paper": "a_r=4: pole vault (Fig 5)", "found": "amplitude 0.2a", "agree": "yes"}]
+    c = [{"claim_id": "pole-vault", "cell": "rows", "a_r": 4, "found": "reproduced",
+          "detail": "amplitude 0.2a"}]
     return {"runs": runs, "table": table, "claims": {"spheres": c, "plane": c}}
 
 

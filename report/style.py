@@ -29,6 +29,7 @@ import matplotlib.ticker as mticker  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.layout_engine import ConstrainedLayoutEngine  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.transforms import Bbox  # noqa: E402
 
@@ -105,8 +106,10 @@ def fig_legend(fig: Figure, axes: Sequence[Axes] | np.ndarray, ncol: int = 4,
     if not seen:
         return None
     kw.setdefault("fontsize", RC["legend.fontsize"])
-    return fig.legend(list(seen.values()), list(seen), loc="lower center", ncol=ncol,
-                      bbox_to_anchor=(0.5, 0.0), **kw)
+    if not fig.get_layout_engine():
+        fig.set_layout_engine("constrained")
+    return fig.legend(list(seen.values()), list(seen), loc="outside lower center",
+                      ncol=min(ncol, len(seen)), **kw)
 
 
 def _labels(axis: Any) -> list[Any]:
@@ -128,18 +131,25 @@ def _overlapping(texts: list[Any], renderer: Any, horizontal: bool) -> bool:
     return False
 
 
-def _renderer(fig: Figure) -> Any:
-    """Draw ``fig`` and return its Agg renderer (re-attaching a canvas to a closed figure)."""
+def _renderer(fig: Figure, redraw: bool = True) -> Any:
+    """Draw ``fig`` and return its Agg renderer (re-attaching a canvas to a closed figure).
+
+    ``redraw=False`` trusts the layout of the last draw (a figure :func:`save_figure` wrote).
+    """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     if not hasattr(fig.canvas, "get_renderer"):
         FigureCanvasAgg(fig)
-    fig.canvas.draw()
+    if redraw:
+        fig.canvas.draw()
     return fig.canvas.get_renderer()
 
 
-def tidy_ticks(fig: Figure) -> None:
-    """Remove tick-label overlaps: drop minor labels of log axes, then thin crowded axes."""
+def tidy_ticks(fig: Figure) -> bool:
+    """Remove tick-label overlaps: drop minor labels of log axes, then thin crowded axes.
+
+    Returns whether any axis was changed (then the figure needs a new layout).
+    """
     renderer = _renderer(fig)
     changed = False
     for ax in fig.axes:
@@ -164,10 +174,13 @@ def tidy_ticks(fig: Figure) -> None:
                         axis.set_major_locator(mticker.LogLocator(numticks=3))
                     else:
                         axis.set_major_locator(mticker.MaxNLocator(nbins=3))
+    return changed
 
 
 #: figures written by :func:`save_figure` while :func:`capture` is active
 _CAPTURED: list[Figure] | None = None
+#: while set (:func:`draft`), figures are laid out and written at this dpi (fast tests)
+_DRAFT_DPI: float | None = None
 
 
 @contextmanager
@@ -181,6 +194,18 @@ def capture() -> Iterator[list[Figure]]:
         _CAPTURED = prev
 
 
+@contextmanager
+def draft(dpi: float = 40.0) -> Iterator[None]:
+    """Lay out and write figures at ``dpi`` instead of :data:`DPI` (tests only: the layout
+    checks scale with the dpi, the print size is checked on the figure's inches)."""
+    global _DRAFT_DPI
+    prev, _DRAFT_DPI = _DRAFT_DPI, dpi
+    try:
+        yield
+    finally:
+        _DRAFT_DPI = prev
+
+
 def save_figure(fig: Figure, outdir: Path, name: str, dpi: int = DPI) -> str:
     """Apply the standards (size, layout, ticks) and write ``outdir/name``; returns ``name``."""
     outdir.mkdir(parents=True, exist_ok=True)
@@ -189,8 +214,13 @@ def save_figure(fig: Figure, outdir: Path, name: str, dpi: int = DPI) -> str:
         fig.set_size_inches(MIN_WIDTH_IN, h * max(1.0, 0.8 * MIN_WIDTH_IN / w))
     if not fig.get_layout_engine():
         fig.set_layout_engine("constrained")
-    tidy_ticks(fig)
-    fig.savefig(outdir / name, dpi=max(dpi, DPI))
+    dpi = max(dpi, DPI)
+    if _DRAFT_DPI is not None:
+        fig.set_dpi(_DRAFT_DPI)
+    if not tidy_ticks(fig) and isinstance(fig.get_layout_engine(), ConstrainedLayoutEngine):
+        fig.set_layout_engine("none")  # the layout of tidy_ticks's draw is final: keep it
+    fig.savefig(outdir / name, dpi=_DRAFT_DPI or dpi)
+    fig.sdfiber_dpi = dpi  # type: ignore[attr-defined]  # the dpi a real report writes
     if _CAPTURED is not None:
         _CAPTURED.append(fig)
     plt.close(fig)
@@ -201,12 +231,19 @@ def save_figure(fig: Figure, outdir: Path, name: str, dpi: int = DPI) -> str:
 
 
 def _series(ax: Axes) -> int:
-    n = 0
+    """Data series of a panel: labelled lines (overlays of the same colour without a label,
+    e.g. open markers on some points of a series, belong to it) or distinct colours."""
+    labelled, colours = 0, set()
     for ln in ax.lines:
-        if ln.get_transform() == ax.transData and len(ln.get_xdata()) >= 2:
-            n += 1
-    n += sum(1 for c in ax.collections if type(c).__name__ == "PathCollection")
-    return n
+        if ln.get_transform() != ax.transData or len(ln.get_xdata()) < 2:
+            continue
+        colours.add(matplotlib.colors.to_hex(ln.get_color()))
+        if not str(ln.get_label()).startswith("_"):
+            labelled += 1
+    for c in ax.collections:
+        if type(c).__name__ == "PathCollection":
+            labelled += not str(c.get_label()).startswith("_")
+    return max(labelled, len(colours))
 
 
 def _data_points(ax: Axes) -> np.ndarray:
@@ -243,7 +280,7 @@ def figure_problems(fig: Figure, name: str = "") -> list[str]:
     """Every breach of the module's standards in ``fig`` (empty when it meets them)."""
     out: list[str] = []
     tag = f"{name}: " if name else ""
-    renderer = _renderer(fig)
+    renderer = _renderer(fig, redraw=not hasattr(fig, "sdfiber_dpi"))
     w, _ = fig.get_size_inches()
     if w < MIN_WIDTH_IN - 1e-6:
         out.append(f"{tag}figure {w:.2f} in wide (< {MIN_WIDTH_IN})")

@@ -6,10 +6,10 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-import matplotlib.pyplot as plt
 import numpy as np
 
-from report.figures import figure_for, save_figure, section_text_for
+from report.figures import figure_for, section_text_for
+from report.style import fig_legend, legend, panels, save_figure
 
 
 @figure_for("plane_sphere_wall")
@@ -17,20 +17,22 @@ def sphere_wall(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """Relative error against the exact solutions, with and without the near field."""
     rows = case["data"]["rows"]
     h = np.array([r["h"] for r in rows])
-    fig, ax = plt.subplots(figsize=(5.6, 3.6))
+    fig, axes = panels(2, 1, width=10.0, height=3.6, sharey=True)
+    for ax, src, who in ((axes[0][0], "sd", "SD: RPB + exact near field"),
+                         (axes[0][1], "rpb", "RPB far field only")):
+        ax.set_title(who)
+        ax.axhline(0.01, color="k", lw=0.5)
+        ax.set_xlabel(r"gap $\delta = h/a - 1$ [–]")
     for key, lab in (("lambda", r"$\lambda$ (normal)"), ("U_F", "$U$ under $F_x$"),
                      ("U_shear", r"$U/\dot\gamma h$ free"),
                      ("Omega_shear", r"$\Omega/\dot\gamma$ free")):
         ex = np.array([r["exact"][key] for r in rows])
-        for src, style in (("sd", "o-"), ("rpb", "s--")):
+        for ax, src in ((axes[0][0], "sd"), (axes[0][1], "rpb")):
             v = np.array([r[src][key] for r in rows])
             err = np.maximum(np.abs(v / ex - 1.0), 1e-12)
-            who = "SD (RPB + exact near field)" if src == "sd" else "RPB only"
-            ax.loglog(h - 1.0, err, style, ms=3, label=f"{lab}, {who}")
-    ax.axhline(0.01, color="k", lw=0.5)
-    ax.set_xlabel(r"gap $\delta = h/a - 1$")
-    ax.set_ylabel("relative error vs exact")
-    ax.legend(fontsize=6)
+            ax.loglog(h - 1.0, err, "o-", ms=3, label=lab)
+    axes[0][0].set_ylabel("|sd / exact − 1| [–]")
+    legend(axes[0][1])
     return [(save_figure(fig, outdir, "plane_sphere_wall.png"),
              "One sphere above a smooth plane: relative error of sd against the exact "
              "bispherical solutions (Brenner; Goldman, Cox & Brenner), with the exact "
@@ -58,24 +60,24 @@ def two_walls_text(case: dict[str, Any]) -> str:
 def fiber_wall(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """Period ratio and normal velocity against L/2l and θ."""
     rows = case["data"]["rows"]
-    fig, axes = plt.subplots(1, 3, figsize=(12.0, 3.4))
+    fig, axes = panels(3, 1, width=12.0, height=3.6)
+    axes = axes[0]
     for a in sorted({r["a_r"] for r in rows}):
         rr = sorted((r for r in rows if r["a_r"] == a), key=lambda r: r["L2l"])
         L = np.array([r["L2l"] for r in rr])
         axes[0].plot(L, [r["ratio"] for r in rr], "o-", label=f"$a_r$ = {a}")
         axes[1].loglog(L, [abs(r["ratio"] - 1.0) for r in rr], "o-", label=f"$a_r$ = {a}")
         axes[1].loglog(L, [abs(r["v_max"]) for r in rr], "s--", label=f"max|V|, $a_r$ = {a}")
-        r75 = next(r for r in rr if r["L2l"] == 0.75)
+        r75 = min(rr, key=lambda r: abs(r["L2l"] - 0.75))
         axes[2].plot(np.degrees(r75["theta"]), r75["v"], "o-", ms=3, label=f"$a_r$ = {a}")
     axes[0].axhline(1.0, color="k", lw=0.5)
-    axes[0].set_xlabel("L/2l")
-    axes[0].set_ylabel(r"$T/T_{unbounded}$")
-    axes[1].set_xlabel("L/2l")
-    axes[1].set_ylabel(r"$|T/T_u - 1|$, max$|V|/\dot\gamma a$")
-    axes[2].set_xlabel(r"$\theta$ (deg)")
-    axes[2].set_ylabel(r"$V/\dot\gamma a$ at L/2l = 0.75")
-    for ax in axes:
-        ax.legend(fontsize=7)
+    axes[0].set_xlabel("centroid distance $L/2l$ [–]")
+    axes[0].set_ylabel(r"$T/T_{unbounded}$ [–]")
+    axes[1].set_xlabel("centroid distance $L/2l$ [–]")
+    axes[1].set_ylabel(r"$|T/T_u - 1|$ (o), max$|V|/\dot\gamma a$ (s) [–]")
+    axes[2].set_xlabel(r"$\theta$ [deg]")
+    axes[2].set_ylabel(r"$V/\dot\gamma a$ at L/2l = 0.75 [–]")
+    fig_legend(fig, axes, ncol=4)
     return [(save_figure(fig, outdir, "plane_fiber_wall.png"),
              "A fiber held at its centroid height L above one smooth plane in shear: period "
              "(∫dθ/|Ω|) over the unbounded SD period, the decay of the wall effect and of the "
@@ -95,12 +97,13 @@ def fiber_bem_text(case: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-@figure_for("wall_models")
+@figure_for("wall_models", paper="Fig 4")
 def wall_models_figures(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """Rows against planes: period and amplitude against L/2l, traces at the nearest L/2l."""
     table = case["data"]["table"]
     runs = case["data"]["runs"]
-    fig, axes = plt.subplots(1, 3, figsize=(12.0, 3.4))
+    fig, axes = panels(3, 1, width=12.0, height=3.6)
+    axes = axes[0]
     for a in sorted({r["a_r"] for r in table}):
         rr = sorted((r for r in table if r["a_r"] == a), key=lambda r: r["L2l"])
         L = [r["L2l"] for r in rr]
@@ -116,14 +119,13 @@ def wall_models_figures(case: dict[str, Any], outdir: Path) -> list[tuple[str, s
                          "-" if r["model"] == "spheres" else "--",
                          label=f"{r['model']}, $a_r$={r['a_r']}")
     axes[0].axhline(1.0, color="k", lw=0.5)
-    axes[0].set_ylabel(r"$T\dot\gamma_{cell}/T_{unbounded}$")
+    axes[0].set_ylabel(r"$T\dot\gamma_{cell}/T_{unbounded}$ [–]")
     axes[1].set_ylabel("pole-vault amplitude of $y_c$ [a]")
-    axes[2].set_ylabel(f"$y_c/2l$ (L/2l = {near:g})")
-    axes[2].set_xlabel(r"$\dot\gamma t$")
+    axes[2].set_ylabel(f"$y_c/2l$ at L/2l = {near:g} [–]")
+    axes[2].set_xlabel(r"$\dot\gamma t$ [–]")
     for ax in axes[:2]:
-        ax.set_xlabel("L/2l")
-    for ax in axes:
-        ax.legend(fontsize=6)
+        ax.set_xlabel("centroid distance $L/2l$ [–]")
+    fig_legend(fig, axes, ncol=4)
     return [(save_figure(fig, outdir, "wall_models.png"),
              "The paper's row walls against smooth planes (same H = 40, same fiber started "
              "upright): period over the unbounded SD period at each cell's shear rate, the "

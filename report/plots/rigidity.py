@@ -6,10 +6,10 @@ import math
 from pathlib import Path
 from typing import Any
 
-import matplotlib.pyplot as plt
 import numpy as np
 
-from report.figures import figure_for, save_figure, section_text_for
+from report.figures import figure_for, section_text_for
+from report.style import legend, panels, save_figure
 
 _STYLE = {"hold": "r", "internal": "b", "none": "g", "drag": "m"}
 
@@ -18,7 +18,8 @@ _STYLE = {"hold": "r", "internal": "b", "none": "g", "drag": "m"}
 def rigidity_figure(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """θ(t) and S_xy(θ) at a_r = 4; period deviation against Δt for every reading."""
     d = case["data"]
-    fig, axes = plt.subplots(1, 4, figsize=(15.0, 3.4))
+    fig, axes = panels(2, 2, width=11.0, height=7.0)
+    axes = axes.ravel()
     d4 = d["4"]
     ex = d4["exact"]
     for tq, rows in d4["paper"].items():
@@ -31,14 +32,14 @@ def rigidity_figure(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]
     th = np.asarray(ex["theta"])
     et = d4["exact_trace"]
     axes[0].plot(et["t"], et["theta"], "k--", label="exact constraint")
-    axes[0].set_xlabel(r"$\dot\gamma t$")
-    axes[0].set_ylabel(r"$\theta$ (rad)")
+    axes[0].set_xlabel(r"$\dot\gamma t$ [–]")
+    axes[0].set_ylabel(r"$\theta$ [rad]")
     axes[0].set_title("$a_r$ = 4, started upright, finest Δt")
-    axes[0].legend(fontsize=7)
+    legend(axes[0])
     axes[1].plot(th, ex["S"], "k-", label="exact constraint")
-    axes[1].set_xlabel(r"$\theta$ mod π")
-    axes[1].set_ylabel(r"fiber stresslet $S_{xy}$ ($\mu a^3\dot\gamma$)")
-    axes[1].legend(fontsize=7)
+    axes[1].set_xlabel(r"$\theta$ mod π [rad]")
+    axes[1].set_ylabel(r"fiber stresslet $S_{xy}$ [$\mu a^3\dot\gamma$]")
+    legend(axes[1])
     dts = np.asarray(d["dt"])
     for n in d["aspect_ratios"]:
         dn = d[str(n)]
@@ -50,9 +51,9 @@ def rigidity_figure(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]
             axes[2].semilogx(dts, 100 * dev, _STYLE[tq] + ("o-" if n == 4 else "s:"),
                              label=f"$a_r$={n}, {tq}")
     axes[2].axhline(0.0, color="k", lw=0.5)
-    axes[2].set_xlabel(r"$\dot\gamma\,\Delta t$ (Euler)")
-    axes[2].set_ylabel("period: (paper − exact)/exact (%)")
-    axes[2].legend(fontsize=7)
+    axes[2].set_xlabel(r"Euler step $\dot\gamma\,\Delta t$ [–]")
+    axes[2].set_ylabel("period (paper − exact)/exact [%]")
+    legend(axes[2])
     for n in d["aspect_ratios"]:
         fl = d[str(n)].get("floor")
         if fl is None:
@@ -62,9 +63,9 @@ def rigidity_figure(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]
         axes[3].plot(x, 100 * dev, "o-", label=f"$a_r$={n}, internal, Δt = 0.05")
     axes[3].set_xlim(left=0.0)
     axes[3].set_ylim(bottom=0.0)
-    axes[3].set_xlabel(r"$1/\ln(1/\varepsilon)$, ε: lubrication floor at contact")
-    axes[3].set_ylabel("period: (paper − exact)/exact (%)")
-    axes[3].legend(fontsize=7)
+    axes[3].set_xlabel(r"$1/\ln(1/\varepsilon)$, ε = lubrication floor [–]")
+    axes[3].set_ylabel("period (paper − exact)/exact [%]")
+    legend(axes[3])
     name = save_figure(fig, outdir, "rigidity_scheme.png")
     return [(name, "The paper's rigidity scheme against the exact constraint: θ(t) (\"hold\" "
              "stalls), the fiber stresslet against θ, the period deviation against Δt (flat: "

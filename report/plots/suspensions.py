@@ -10,7 +10,8 @@ from typing import Any
 import matplotlib.pyplot as plt
 import numpy as np
 
-from report.figures import figure_for, save_figure, section_text_for
+from report.figures import figure_for, section_text_for
+from report.style import fig_legend, legend, panels, save_figure
 
 _BODIES = (1, 2, 4)
 _MARK = {1: "o", 2: "s", 4: "^"}
@@ -24,38 +25,40 @@ def _plain(a_r: int) -> str:
     return "spheres" if a_r == 1 else f"a_r = {a_r}"
 
 
-@figure_for("suspension_viscosity_time")
+@figure_for("suspension_viscosity_time", paper="Fig 9")
 def viscosity_traces(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """Fig 9 analogue: η_r(t) per body and φ, stresslet estimate dashed, fiber alignment."""
     runs = case["data"]["runs"]
     phis = sorted({r["phi"] for r in runs})
     colors = {p: plt.cm.viridis(i / max(1, len(phis) - 1) * 0.85) for i, p in enumerate(phis)}
-    fig, axes = plt.subplots(2, 3, figsize=(12.0, 6.0), sharex=True,
-                             gridspec_kw={"height_ratios": [2, 1]})
+    fig, axes = panels(3, 3, width=12.0, height=8.4, sharex=True,
+                       gridspec_kw={"height_ratios": [2, 2, 1]})
     for j, a in enumerate(_BODIES):
-        ax, ax2 = axes[0][j], axes[1][j]
+        ax, axs, ax2 = axes[0][j], axes[1][j], axes[2][j]
         for r in (r for r in runs if r["a_r"] == a):
             tr = r["trace"]
             c = colors[r["phi"]]
             lab = f"φ = {r['phi']:g}" + (f" (seed {r['seed']})" if r["seed"] != 1 else "")
             ls = "-" if r["seed"] == 1 else ":"
             ax.plot(tr["strain"], tr["eta"], ls, color=c, lw=1.0, label=lab)
-            ax.plot(tr["strain"], tr["eta_s"], "--", color=c, lw=0.7, alpha=0.6)
+            axs.plot(tr["strain"], tr["eta_s"], ls, color=c, lw=1.0, label=lab)
             ax.axvline(r["cut_strain"], color=c, lw=0.5, ls=":")
-            if a > 1:
+            if a > 1 and tr.get("order"):
                 ax2.plot(tr["strain"], tr["order"], ls, color=c, lw=1.0)
         ax.set_title(_label(a))
-        ax2.set_xlabel(r"strain $\dot\gamma t$")
+        ax.set_ylabel(r"$\eta_r$, wall force [–]")
+        axs.set_ylabel(r"$\eta_r$, stresslet [–]")
+        ax2.set_xlabel(r"strain $\dot\gamma t$ [–]")
         if a == 1:
             ax2.text(0.5, 0.5, "(no orientation)", ha="center", va="center",
                      transform=ax2.transAxes, color="0.5")
             ax2.set_yticks([])
-    axes[0][0].set_ylabel(r"$\eta_r$ (wall force; dashed: stresslet)")
-    axes[1][1].set_ylabel(r"$\langle\cos 2\theta\rangle$")
-    axes[0][0].legend(fontsize=7)
+        else:
+            ax2.set_ylabel(r"$\langle\cos 2\theta\rangle$ [–]")
+    fig_legend(fig, axes[0], ncol=6)
     return [(save_figure(fig, outdir, "suspension_viscosity_time.png"),
-             "Fig 9 analogue: relative viscosity η_r(t) from the wall shear force (solid) and "
-             "from the particle stress (dashed) for random monolayers of spheres and of "
+             "Paper Fig 9: relative viscosity η_r(t) from the wall shear force (top) and "
+             "from the particle stress (middle) for random monolayers of spheres and of "
              "fibers a_r = 2, 4 at several areal fractions; dotted verticals: the end of the "
              "start-up transient (MSER-5). Bottom: fiber alignment ⟨cos 2θ⟩ (1: all along "
              "the flow).")]
@@ -89,11 +92,12 @@ def viscosity_time_text(case: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-@figure_for("suspension_viscosity_fraction")
+@figure_for("suspension_viscosity_fraction", paper="Fig 10")
 def viscosity_fraction(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """Fig 10 analogue: η_r against φ per body, with error bars; (η_r − 1)/φ beside it."""
     pts = case["data"]["points"]
-    fig, axes = plt.subplots(1, 2, figsize=(10.0, 3.8))
+    fig, axes = panels(2, 1, width=10.0, height=4.0)
+    axes = axes[0]
     for a in _BODIES:
         pp = sorted((p for p in pts if p["a_r"] == a), key=lambda p: p["phi"])
         phi = np.array([p["phi_actual"] for p in pp])
@@ -109,15 +113,14 @@ def viscosity_fraction(case: dict[str, Any], outdir: Path) -> list[tuple[str, st
         axes[1].errorbar(phi, (eta - 1) / phi, yerr=2 * err / phi, marker=_MARK[a], capsize=3,
                          label=_label(a))
     axes[0].axhline(1.0, color="k", lw=0.5)
-    axes[0].set_xlabel("areal fraction φ (paper eq 12)")
-    axes[0].set_ylabel(r"$\eta_r$")
-    axes[0].legend(fontsize=7)
-    axes[1].set_xlabel("areal fraction φ")
-    axes[1].set_ylabel(r"$(\eta_r - 1)/\phi$ (wall force)")
+    axes[0].set_xlabel("areal fraction φ (paper eq 12) [–]")
+    axes[0].set_ylabel(r"relative viscosity $\eta_r$ [–]")
+    axes[1].set_xlabel("areal fraction φ [–]")
+    axes[1].set_ylabel(r"$(\eta_r - 1)/\phi$, wall force [–]")
     axes[1].set_xlim(left=0)
-    axes[1].legend(fontsize=7)
+    fig_legend(fig, axes, ncol=3)
     return [(save_figure(fig, outdir, "suspension_viscosity_fraction.png"),
-             "Fig 10 analogue: steady relative viscosity against the areal fraction, from the "
+             "Paper Fig 10: steady relative viscosity against the areal fraction, from the "
              "wall shear force (filled) and the particle stress (open, dashed); bars are 2σ "
              "(block averaging, and seeds where there are several). Right: (η_r − 1)/φ.")]
 
@@ -164,7 +167,8 @@ def viscosity_fraction_text(case: dict[str, Any]) -> str:
 def consistency_figures(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """Single sphere against height; the dilute limits; the paper's Fig 10 ordering."""
     d = case["data"]
-    fig, axes = plt.subplots(1, 3, figsize=(13.0, 3.6))
+    fig, axes = panels(3, 1, width=13.0, height=4.2)
+    axes = axes[0]
     prof = d["profile"]
     y = np.asarray(prof["y"])
     axes[0].plot(y, prof["k"], "o-", ms=3, label="wall force")
@@ -172,9 +176,9 @@ def consistency_figures(case: dict[str, Any], outdir: Path) -> list[tuple[str, s
     axes[0].axvspan(3.0, 5.0, color="0.92", label="correction tapered")
     axes[0].axvspan(1.0, 3.0, color="0.85", label="exact sphere–plane terms")
     axes[0].set_yscale("log")
-    axes[0].set_xlabel("sphere centre height y/a (default cell)")
-    axes[0].set_ylabel(r"$(\eta_r - 1)/\phi_1$, one sphere")
-    axes[0].legend(fontsize=7)
+    axes[0].set_xlabel("sphere centre height $y/a$, default cell [–]")
+    axes[0].set_ylabel(r"one sphere $(\eta_r - 1)/\phi_1$ [–]")
+    legend(axes[0], ncol=1)
     for a in _BODIES:
         sb = d["static"][str(a)]
         ph = np.array([p["phi"] for p in sb["points"]])
@@ -194,19 +198,19 @@ def consistency_figures(case: dict[str, Any], outdir: Path) -> list[tuple[str, s
                          if dy["a_r"] > 1 else "spheres sheared")
         if dy["a_r"] > 1:
             axes[1].axhline(dy["k_single"], color="0.4", lw=0.6, ls="-.")
-    axes[1].set_xlabel("areal fraction φ (bodies in the mid-gap band)")
-    axes[1].set_ylabel(r"$(\eta_r - 1)/\phi$")
+    axes[1].set_xlabel("areal fraction φ, mid-gap band [–]")
+    axes[1].set_ylabel(r"$(\eta_r - 1)/\phi$ [–]")
     axes[1].set_xlim(left=-0.002)
-    axes[1].legend(fontsize=6)
+    legend(axes[1])
     pts = d["points"]
     for a in _BODIES:
         pp = sorted((p for p in pts if p["a_r"] == a), key=lambda p: p["phi"])
         axes[2].errorbar([p["phi_actual"] for p in pp], [p["eta"] for p in pp],
                          yerr=[2 * p["eta_err"] for p in pp], marker=_MARK[a], capsize=3,
                          label=_label(a))
-    axes[2].set_xlabel("areal fraction φ (study)")
-    axes[2].set_ylabel(r"$\eta_r$ (wall force)")
-    axes[2].legend(fontsize=7)
+    axes[2].set_xlabel("areal fraction φ, study [–]")
+    axes[2].set_ylabel(r"$\eta_r$, wall force [–]")
+    legend(axes[2])
     return [(save_figure(fig, outdir, "suspension_consistency.png"),
              "Left: one free sphere's contribution (η_r − 1)/φ₁ against its height, from the "
              "wall force and from the particle stress (shaded: where the exact sphere–plane "
@@ -275,7 +279,8 @@ def consistency_text(case: dict[str, Any]) -> str:
 def performance_figure(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """Step time against the total number of spheres."""
     rows = case["data"]["rows"]
-    fig, ax = plt.subplots(figsize=(4.8, 3.6))
+    fig, axes = panels(1, 1, width=7.0, height=3.8)
+    ax = axes[0][0]
     for a in (1, 4):
         rr = [r for r in rows if r["a_r"] == a]
         n = np.array([r["n_total"] for r in rr])
@@ -290,9 +295,9 @@ def performance_figure(case: dict[str, Any], outdir: Path) -> list[tuple[str, st
     ax.axhline(0.5, color="r", lw=0.6, ls="--", label="0.5 s")
     ax.plot([case["data"]["n300"] + 80], [case["data"]["t300"]], "k*", ms=9,
             label="default cell, 300 spheres")
-    ax.set_xlabel("spheres in the cell N (walls included)")
+    ax.set_xlabel("spheres in the cell N, walls included [–]")
     ax.set_ylabel("one step (one solve) [s]")
-    ax.legend(fontsize=7)
+    legend(ax)
     return [(save_figure(fig, outdir, "suspension_performance.png"),
              "Wall time of one lubricated solve (= one AB2 step) of a φ = 0.3 suspension in "
              "wall cells of H = 40 and growing length, against the total number of spheres "
@@ -310,22 +315,31 @@ def performance_text(case: dict[str, Any]) -> str:
                              "one step [s]", "one step, 1 BLAS thread [s]"], rows))
 
 
-@figure_for("wall_study")
+@figure_for("wall_study", paper="Fig 8b")
 def dilute_fiber_trace(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """Fig 8b analogue: η_r(t) of the single a_r = 4 fiber (the dilute suspension)."""
     runs = [r for r in case["data"]["runs"] if r["a_r"] == 4]
     if not runs:
         return []
-    fig, ax = plt.subplots(figsize=(6.0, 3.2))
+    fig, axes = panels(2, 1, width=10.0, height=3.6, sharey=False)
+    seen = set()
     for r in runs:
+        key = round(r["L2l_actual"], 3)
+        if key in seen or len(seen) >= 8:
+            continue
+        seen.add(key)
         tr = r["trace"]
-        ax.plot(tr["t"], tr["eta"], label=f"L/2l = {r['L2l']:g} (wall force)")
-        ax.plot(tr["t"], tr["eta_s"], "--", lw=0.7, label=f"L/2l = {r['L2l']:g} (stresslet)")
-    ax.set_xlabel(r"$\dot\gamma t$ (nominal $2U/H$)")
-    ax.set_ylabel(r"$\eta_r$")
-    ax.legend(fontsize=7)
+        lab = f"L/2l = {r['L2l_actual']:.3g}"
+        axes[0][0].plot(tr["t"], tr["eta"], label=lab)
+        axes[0][1].plot(tr["t"], tr["eta_s"], label=lab)
+    axes[0][0].set_title("from the wall shear force")
+    axes[0][1].set_title("from the particle stresslet")
+    for ax in axes[0]:
+        ax.set_xlabel(r"$\dot\gamma t$, nominal $2U/H$ [–]")
+        ax.set_ylabel(r"relative viscosity $\eta_r$ [–]")
+    legend(axes[0][1])
     return [(save_figure(fig, outdir, "wall_study_eta_trace.png"),
-             "Fig 8b analogue: η_r(t) of one a_r = 4 fiber in the cell (φ = 4π/(H·Lx) = "
+             "Paper Fig 8b: η_r(t) of one a_r = 4 fiber in the cell (φ = 4π/(H·Lx) = "
              "0.004, a perfectly ordered dilute suspension); η_r against θ is in the figure "
              "above (Fig 8a). The paper's Fig 8 used F0 = 0.01, τ = 100, which do not act on a "
              "lone fiber.")]
