@@ -96,23 +96,21 @@ def reason_notes(ms: list[dict[str, Any]]) -> tuple[dict[str, str], list[str]]:
     """Shared reasons of a case as labelled notes: ({reason: label}, per-metric text).
 
     A reason used by two or more metrics becomes a note ``R1``, ``R2`` … stated once; a
-    metric's own reason that extends a note (note + "; …") shows as ``R1; …``.
+    reason that extends a note (note + "; …") shows as ``R1 + …`` (notes too).
     """
     cnt = Counter(_reason(m) for m in ms)
     shared = [r for r, k in cnt.most_common() if k >= 2]
     labels = {r: f"R{i + 1}" for i, r in enumerate(shared)}
-    texts = []
-    for m in ms:
-        r = _reason(m)
-        if r in labels:
-            texts.append(labels[r])
-            continue
-        for base, lab in labels.items():
-            if r.startswith(base) and len(r) > len(base) + 2:
-                r = f"{lab} + {r[len(base):].lstrip(' ;,.—')}"
-                break
-        texts.append(r)
+    texts = [labels.get(_reason(m)) or compress_reason(_reason(m), labels) for m in ms]
     return labels, texts
+
+
+def compress_reason(r: str, labels: dict[str, str]) -> str:
+    """``r`` with the longest note it extends replaced by the note's label."""
+    for base in sorted(labels, key=len, reverse=True):
+        if base != r and r.startswith(base) and len(r) > len(base) + 2:
+            return f"{labels[base]} + {r[len(base):].lstrip(' ;,.—')}"
+    return r
 
 
 def metric_blocks(case: dict[str, Any]) -> list[Block]:
@@ -127,8 +125,8 @@ def metric_blocks(case: dict[str, Any]) -> list[Block]:
         blocks.append(("p", f"*Reason (all {len(ms)} metrics):* {next(iter(labels))}"))
     elif labels:
         blocks.append(("p", "*Shared reasons:* " + " ".join(
-            f"**{lab}** ({sum(t == lab for t in texts)} metrics): {r}"
-            for r, lab in labels.items())))
+            f"**{lab}** ({sum(t == lab for t in texts)} metrics): "
+            f"{compress_reason(r, labels)}" for r, lab in labels.items())))
     head = ["metric", "value", "reference", "error", "tolerance", "verdict"]
     if not all_same:
         head.append("reason")
