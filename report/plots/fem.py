@@ -90,7 +90,9 @@ def period_table(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     for sh, d in case["data"].items():
         ax.plot(np.degrees(d["theta"]), d["Omega"], "o", ms=3,
                 label=f"{sh} (r_e={d['r_e']:.3f})")
-        ax.plot(np.degrees(th), -(d["r_e"] ** 2 * np.sin(th) ** 2 + np.cos(th) ** 2) / (d["r_e"] ** 2 + 1), "k-", lw=0.6)
+        r2 = d["r_e"] ** 2
+        ax.plot(np.degrees(th), -(r2 * np.sin(th) ** 2 + np.cos(th) ** 2) / (r2 + 1), "k-",
+                lw=0.6)
     ax.set_xlabel("θ [deg]")
     ax.set_ylabel("Ω = dθ/dt [γ̇]")
     legend(ax)

@@ -18,8 +18,8 @@ def sphere_wall(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     rows = case["data"]["rows"]
     h = np.array([r["h"] for r in rows])
     fig, axes = panels(2, 1, width=10.0, height=3.6, sharey=True)
-    for ax, src, who in ((axes[0][0], "sd", "SD: RPB + exact near field"),
-                         (axes[0][1], "rpb", "RPB far field only")):
+    for ax, who in ((axes[0][0], "SD: RPB + exact near field"),
+                    (axes[0][1], "RPB far field only")):
         ax.set_title(who)
         ax.axhline(0.01, color="k", lw=0.5)
         ax.set_xlabel(r"gap $\delta = h/a - 1$ [–]")

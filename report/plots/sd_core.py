@@ -28,4 +28,5 @@ def step_time(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     ax.set_xlabel("number of spheres N [–]")
     ax.set_ylabel("wall time per solve [s]")
     legend(ax)
-    return [(save_figure(fig, outdir, "performance.png"), "Wall time of one solve (periodic monolayer, lubrication) against N")]
+    return [(save_figure(fig, outdir, "performance.png"),
+             "Wall time of one solve (periodic monolayer, lubrication) against N")]

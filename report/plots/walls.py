@@ -3,10 +3,9 @@ wall_fiber_far, wall_convergence)."""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
-
-import math
 
 import numpy as np
 
