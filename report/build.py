@@ -287,7 +287,7 @@ def _case_blocks(doc: dict[str, Any], by_case: dict[str, list[Block]]) -> list[B
             b.append(("p", "*Parameters:* " + ", ".join(f"{k} = {v}" for k, v in
                                                        c["params"].items())))
         b += metric_blocks(c)
-        for fn in TEXTS.get(c["name"], []):
+        for fn in TEXTS.get(c["name"], []) if c.get("data") else []:
             try:
                 b.append(("md", fn(c)))
             except Exception as exc:  # prose needs data only the standard suite has

@@ -30,6 +30,9 @@ KEEP = ("jeffery_unbounded", "wall_study", "wall_models", "performance", "broken
 def _small_doc() -> dict[str, Any]:
     doc = samples.sample_results()
     doc["cases"] = [c for c in doc["cases"] if c["name"] in KEEP]
+    for c in doc["cases"]:
+        if c["name"] in ("wall_models", "free_sphere_wall"):
+            c["data"] = {}  # their metrics matter here, not their figures (test_figures)
     return doc
 
 
@@ -155,6 +158,7 @@ def test_html_is_one_page(synthetic: tuple[str, str, Path]) -> None:
     for target in re.findall(r"href='#([^']+)'", ht):
         assert target in ids, f"broken link #{target}"
     assert (outdir / "wall_study_theta.png").is_file()
+    assert "(figure" not in ht and "(text" not in ht  # no figure or prose failed
 
 
 def test_missing_results_and_wrong_schema(tmp_path: Path) -> None:

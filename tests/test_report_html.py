@@ -52,7 +52,7 @@ def page(tmp_path_factory: pytest.TempPathFactory) -> Path:
     d = tmp_path_factory.mktemp("html")
     doc = samples.sample_results()
     doc["cases"] = [c for c in doc["cases"] if c["name"] in
-                    ("jeffery_unbounded", "wall_study", "performance", "broken_case")]
+                    ("jeffery_unbounded", "performance", "broken_case", "free_pair_shear")]
     (d / "results.json").write_text(json.dumps(doc))
     with style.draft():
         _, ht = build_report(d / "results.json", d / "report")
