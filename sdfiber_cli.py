@@ -70,7 +70,7 @@ def _verdict(doc: dict) -> int:
 def _report(args: argparse.Namespace) -> int:
     from report.build import build_report
 
-    md, html = build_report(results=args.results, out=args.out)
+    md, html = build_report(results=args.results, out=args.out, mutations=args.mutations)
     print(f"wrote {md}\nwrote {html}")
     return 0
 
@@ -213,6 +213,9 @@ def build_parser() -> argparse.ArgumentParser:
     rp = sub.add_parser("report", help="build the Markdown/HTML report from results.json")
     rp.add_argument("--results", default="results/results.json")
     rp.add_argument("--out", default="results/report")
+    rp.add_argument("--mutations", default=None, metavar="PATH",
+                    help="a mutations.json of 'sdfiber bench mutate' (default: mutations.json "
+                         "next to the results, or results/mutations/mutations.json)")
     rp.set_defaults(func=_report)
     sm = sub.add_parser(
         "simulate",

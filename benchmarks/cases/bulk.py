@@ -83,7 +83,7 @@ def suspension_bulk_vs_walls(ctx: RunContext) -> CaseResult:
         pl = res["plane"]
         metrics.append(Metric(
             f"{label}: plane walls, wall-force η_r − stresslet η_r",
-            pl["eta_wall"] - pl["eta_stresslet"], 0.0, 1e-10, absolute=True,
+            pl["eta_wall"] - pl["eta_stresslet"], 0.0, 1e-10, absolute=True, kind="consistency",
             reason="between smooth planes the wall shear force (reciprocal theorem with the "
             "spheres' F, T, S) equals the particle stress Σ_b [S_b − x_b F_b^P] (bodies' "
             "stresslets + repulsion virial) exactly: round-off; a missing fiber dipole, "
