@@ -16,8 +16,12 @@ Rows (``kind``):
   seen in axes rotated by −π/2 about z, is the chain at θ = 0 in the ambient flow
   −x e_y (z-rotations leave Ω_z unchanged).  That is an extra right-hand side of the same
   LU, half the cost of a second mesh; the slow test checks it against a direct θ = π/2
-  solve (:func:`reference.bem.chain_in_shear_extrapolated`).  Each value is
-  Richardson-extrapolated over levels 0, 1, 2 (:func:`reference.bem.richardson`).
+  solve (:func:`reference.bem.chain_in_shear_extrapolated`).  The two ambient flows sum
+  to the rigid rotation y e_x − x e_y, so Ω(0) + Ω(π/2) = −γ̇ exactly (to round-off, one
+  LU): Ω(π/2) is stored for convenience, it holds no independent information, and its
+  absolute error estimate is that of Ω(0).  Each value is Richardson-extrapolated over
+  levels 0, 1, 2 at s < 2.5, over 1, 2, 3 at s ≥ 2.5 (:data:`FAR_LEVELS`: the meshes
+  graded to wider gaps are too coarse at level 0) (:func:`reference.bem.richardson`).
 * ``"symmetry"`` — one chain solved directly at θ = π/4 with
   :func:`reference.bem.chain_in_shear_extrapolated`: a straight chain is a fore-aft
   symmetric body of revolution, so Ω(θ) = −γ̇/2 (1 − B cos 2θ) (Bretherton 1962) and
@@ -34,8 +38,15 @@ Every quantity is stored as ``{"value", "error_estimate", "order", "level_values
 |Richardson step|, or |q₂ − q₁| when the level sequence is not monotone with an order in
 [2, 8] (then the finest value is kept) — see :func:`reference.bem.richardson`.
 
-Run ``python -m reference.bem.tables --out reference/data/bem_chains.json [--only ...]``;
-rows already in the output file are kept (so a long generation may be run in pieces).
+Provenance: the header (schema, generator, units, levels, bounds, the rows of the grid not
+shipped and why) and every row (``provenance``: git commit — ``+dirty`` when reference/bem
+had uncommitted changes —, UTC date, machine and thread settings; ``levels``,
+``n_unknowns``, ``wall_time_s``).
+
+Run ``python -m reference.bem.tables --out reference/data/bem_chains.json [--only ...]``
+(single-threaded BLAS/numba for reproducible timings); rows already in the output file are
+kept (so a long generation may be run in pieces), missing ones are computed in the priority
+order of :func:`jobs`.
 """
 
 from __future__ import annotations
@@ -68,6 +79,13 @@ OMEGA_BOUND = 1e-3
 #: ambient speed difference across a sphere (2 γ̇ a), i.e. 1e-3 · 2 = 2e-3; V is a small
 #: difference (zero far from the wall) so only an absolute bound makes sense
 VELOCITY_BOUND = 2e-3
+#: mesh levels of the free rows at gaps ≥ 0.5 (s ≥ FAR_S): the meshes graded to a gap of
+#: 0.5-1 are coarse at level 0 (398 unknowns for the pair at s = 3 against 754 at s = 2.05)
+#: and levels 0-2 are not in the asymptotic range there (N = 4, s = 3: level changes
+#: −1.3e-5 then −1.6e-5, observed order −0.6); levels 1-3 cost about 8× as much per row,
+#: affordable at these spacings only
+FAR_LEVELS = (1, 2, 3)
+FAR_S = 2.5
 #: the grid of free chains
 FREE_N = (2, 3, 4, 6, 8)
 FREE_S = (2.05, 2.1, 2.5, 3.0)
@@ -206,8 +224,10 @@ def jobs(plane_levels: tuple[int, ...] = LEVELS) -> list[Job]:
     out: list[Job] = []
 
     def free(n: int, s: float) -> None:
+        lv = free_levels(s)
         out.append(Job(row_key({"kind": "free", "N": n, "s": s}),
-                       lambda n=n, s=s: free_chain_row(n, s), "free", {"N": n, "s": s}))
+                       lambda n=n, s=s, lv=lv: free_chain_row(n, s, lv), "free",
+                       {"N": n, "s": s, "levels": lv}))
 
     for n in FREE_N:
         free(n, 2.05)
@@ -233,6 +253,11 @@ def jobs(plane_levels: tuple[int, ...] = LEVELS) -> list[Job]:
     for n in (2, 4, 8):
         free(n, 2.1)
     return out
+
+
+def free_levels(spacing: float) -> tuple[int, ...]:
+    """Mesh levels of a free row: :data:`FAR_LEVELS` at s ≥ :data:`FAR_S`, else 0, 1, 2."""
+    return FAR_LEVELS if spacing >= FAR_S - 1e-12 else LEVELS
 
 
 def _git(*args: str) -> str:
@@ -285,7 +310,8 @@ def header(plane_levels: tuple[int, ...] = LEVELS) -> dict[str, Any]:
         "functions": {
             "free": "reference.bem.tables.free_chain_row (one LU per level at θ = 0; "
                     "θ = π/2 as the ambient flow −x e_y by rotation invariance), "
-                    "reference.bem.richardson over levels 0, 1, 2",
+                    "reference.bem.richardson over levels 0, 1, 2 (s < 2.5) or 1, 2, 3 "
+                    "(s >= 2.5)",
             "symmetry": "reference.bem.chain_in_shear_extrapolated(N, s, π/4)",
             "plane": "reference.bem.chain_in_shear_extrapolated(N, s, θ, height=y_c)"
                      if len(plane_levels) == 3 else
@@ -295,7 +321,9 @@ def header(plane_levels: tuple[int, ...] = LEVELS) -> dict[str, Any]:
         **provenance(),
         "units": "a = μ = 1, γ̇ = 1, u∞ = γ̇ y e_x, θ from +x counter-clockwise, "
                  "Ω < 0 tumbling (CONVENTIONS.md); wall: no-slip plane y = 0",
-        "levels": list(LEVELS), "plane_levels": list(plane_levels),
+        "levels": {"free, s < 2.5": list(LEVELS), "free, s >= 2.5": list(FAR_LEVELS),
+                   "symmetry": list(LEVELS), "plane": list(plane_levels),
+                   "note": "each row lists its own levels"},
         "omega_bound": OMEGA_BOUND, "velocity_bound": VELOCITY_BOUND,
         "error_estimate": "|Richardson step| with the observed order (or |q2 - q1| when "
                           "the level sequence is not monotone / the order is outside [2, 8])"
