@@ -20,8 +20,8 @@ Rows (``kind``):
   to the rigid rotation y e_x − x e_y, so Ω(0) + Ω(π/2) = −γ̇ exactly (to round-off, one
   LU): Ω(π/2) is stored for convenience, it holds no independent information, and its
   absolute error estimate is that of Ω(0).  Each value is Richardson-extrapolated over
-  levels 0, 1, 2 at s < 2.5, over 1, 2, 3 at s ≥ 2.5 (:data:`FAR_LEVELS`: the meshes
-  graded to wider gaps are too coarse at level 0) (:func:`reference.bem.richardson`).
+  levels 1, 2, 3 (:data:`FREE_LEVELS`; rows computed with 0, 1, 2 where 1-3 was not
+  afforded say so in ``levels``) (:func:`reference.bem.richardson`).
 * ``"symmetry"`` — one chain solved directly at θ = π/4 with
   :func:`reference.bem.chain_in_shear_extrapolated`: a straight chain is a fore-aft
   symmetric body of revolution, so Ω(θ) = −γ̇/2 (1 − B cos 2θ) (Bretherton 1962) and
@@ -79,13 +79,15 @@ OMEGA_BOUND = 1e-3
 #: ambient speed difference across a sphere (2 γ̇ a), i.e. 1e-3 · 2 = 2e-3; V is a small
 #: difference (zero far from the wall) so only an absolute bound makes sense
 VELOCITY_BOUND = 2e-3
-#: mesh levels of the free rows at gaps ≥ 0.5 (s ≥ FAR_S): the meshes graded to a gap of
-#: 0.5-1 are coarse at level 0 (398 unknowns for the pair at s = 3 against 754 at s = 2.05)
-#: and levels 0-2 are not in the asymptotic range there (N = 4, s = 3: level changes
-#: −1.3e-5 then −1.6e-5, observed order −0.6); levels 1-3 cost about 8× as much per row,
-#: affordable at these spacings only
-FAR_LEVELS = (1, 2, 3)
-FAR_S = 2.5
+#: mesh levels of the free rows.  Levels 0-2 are not in the asymptotic range for chains:
+#: at s = 3 the meshes graded to a gap of 1 are coarse at level 0 (398 unknowns for the
+#: pair against 754 at s = 2.05; N = 4: level changes −1.3e-5 then −1.6e-5, observed
+#: order −0.6), at s = 2.05 the sequence is not monotone (N = 2: +2.5e-4 then −4.4e-5, so
+#: no extrapolation and the estimate |q₂ − q₁| is 16× the actual error against the exact
+#: doublet).  Levels 1-3 give orders 5.0-5.6 at s = 2.5, 3 (N = 2, 4, 8) at about 3-8×
+#: the cost of 0-2 (one LU of the finest level dominates: ~N³).  Rows computed with other
+#: levels (``--free-levels``) record them (``levels``).
+FREE_LEVELS = (1, 2, 3)
 #: the grid of free chains
 FREE_N = (2, 3, 4, 6, 8)
 FREE_S = (2.05, 2.1, 2.5, 3.0)
@@ -143,7 +145,7 @@ def free_chain_level(n_spheres: int, spacing: float, level: int,
 
 
 def free_chain_row(n_spheres: int, spacing: float,
-                   levels: tuple[int, ...] = LEVELS) -> dict[str, Any]:
+                   levels: tuple[int, ...] = FREE_LEVELS) -> dict[str, Any]:
     """Table row ``kind="free"``: Ω(0), Ω(π/2) extrapolated over ``levels``."""
     t0 = time.perf_counter()
     lv = [free_chain_level(n_spheres, spacing, lev) for lev in levels]
@@ -216,7 +218,8 @@ def row_key(row: dict[str, Any]) -> str:
     return base
 
 
-def jobs(plane_levels: tuple[int, ...] = LEVELS) -> list[Job]:
+def jobs(plane_levels: tuple[int, ...] = LEVELS,
+         free_levels: tuple[int, ...] = FREE_LEVELS) -> list[Job]:
     """All rows, in the priority order of the compute budget: (1) every N at s = 2.05
     (the lubricated chains); (2) N = 2, 4, 8 at s = 3 and s = 2.5 (far field); (3) the
     plane set; then the symmetry row and the rest of the grid (N = 3, 6 elsewhere,
@@ -224,7 +227,7 @@ def jobs(plane_levels: tuple[int, ...] = LEVELS) -> list[Job]:
     out: list[Job] = []
 
     def free(n: int, s: float) -> None:
-        lv = free_levels(s)
+        lv = tuple(free_levels)
         out.append(Job(row_key({"kind": "free", "N": n, "s": s}),
                        lambda n=n, s=s, lv=lv: free_chain_row(n, s, lv), "free",
                        {"N": n, "s": s, "levels": lv}))
@@ -255,9 +258,6 @@ def jobs(plane_levels: tuple[int, ...] = LEVELS) -> list[Job]:
     return out
 
 
-def free_levels(spacing: float) -> tuple[int, ...]:
-    """Mesh levels of a free row: :data:`FAR_LEVELS` at s ≥ :data:`FAR_S`, else 0, 1, 2."""
-    return FAR_LEVELS if spacing >= FAR_S - 1e-12 else LEVELS
 
 
 def _git(*args: str) -> str:
@@ -310,8 +310,7 @@ def header(plane_levels: tuple[int, ...] = LEVELS) -> dict[str, Any]:
         "functions": {
             "free": "reference.bem.tables.free_chain_row (one LU per level at θ = 0; "
                     "θ = π/2 as the ambient flow −x e_y by rotation invariance), "
-                    "reference.bem.richardson over levels 0, 1, 2 (s < 2.5) or 1, 2, 3 "
-                    "(s >= 2.5)",
+                    "reference.bem.richardson over the row's levels",
             "symmetry": "reference.bem.chain_in_shear_extrapolated(N, s, π/4)",
             "plane": "reference.bem.chain_in_shear_extrapolated(N, s, θ, height=y_c)"
                      if len(plane_levels) == 3 else
@@ -321,14 +320,21 @@ def header(plane_levels: tuple[int, ...] = LEVELS) -> dict[str, Any]:
         **provenance(),
         "units": "a = μ = 1, γ̇ = 1, u∞ = γ̇ y e_x, θ from +x counter-clockwise, "
                  "Ω < 0 tumbling (CONVENTIONS.md); wall: no-slip plane y = 0",
-        "levels": {"free, s < 2.5": list(LEVELS), "free, s >= 2.5": list(FAR_LEVELS),
-                   "symmetry": list(LEVELS), "plane": list(plane_levels),
-                   "note": "each row lists its own levels"},
+        "levels": {"free (default)": list(FREE_LEVELS), "symmetry": list(LEVELS),
+                   "plane": list(plane_levels),
+                   "note": "each row lists its own levels (some free rows: 0, 1, 2)"},
         "omega_bound": OMEGA_BOUND, "velocity_bound": VELOCITY_BOUND,
         "error_estimate": "|Richardson step| with the observed order (or |q2 - q1| when "
                           "the level sequence is not monotone / the order is outside [2, 8])"
                           "; two levels: |q1 - q0|",
     }
+
+
+def _brief(row: dict[str, Any]) -> dict[str, Any]:
+    """What a recomputed row keeps of the row it replaces."""
+    qs = ("omega_0", "omega_90") if row["kind"] == "free" else ("omega", "U", "V")
+    return {"levels": row.get("levels"), "provenance": row.get("provenance"),
+            **{q: {k: row[q][k] for k in ("value", "error_estimate", "order")} for q in qs}}
 
 
 def _summarise(data: dict[str, Any], plane_levels: tuple[int, ...]) -> None:
@@ -343,13 +349,18 @@ def _summarise(data: dict[str, Any], plane_levels: tuple[int, ...]) -> None:
 
 def generate(out: Path, only: Iterable[str] | None = None,
              plane_levels: tuple[int, ...] = LEVELS, budget_s: float | None = None,
-             log: Callable[[str], None] = print) -> dict[str, Any]:
+             log: Callable[[str], None] = print, free_levels: tuple[int, ...] = FREE_LEVELS,
+             redo: bool = False) -> dict[str, Any]:
     """Compute the missing rows (in priority order) and write ``out`` after each row.
 
     ``only``: substrings of row keys (``"free:N=4"``, ``"plane"``…) to restrict to.
     ``budget_s``: stop starting new rows once this much wall time has passed.
-    Rows already in ``out`` are kept and not recomputed.
+    Rows already in ``out`` are kept and not recomputed, unless ``redo`` (with ``only``):
+    then the selected rows are recomputed and replace the old ones, whose levels, values
+    and error estimates are kept in the new row's ``supersedes``.
     """
+    if redo and not only:
+        raise ValueError("redo needs only= (the rows to recompute)")
     data: dict[str, Any] = {"header": header(plane_levels), "rows": []}
     if out.exists():
         old = json.loads(out.read_text())
@@ -360,8 +371,10 @@ def generate(out: Path, only: Iterable[str] | None = None,
     done = {row_key(r) for r in data["rows"]}
     t0 = time.perf_counter()
     sel = list(only) if only else None
-    for job in jobs(plane_levels):
-        if job.key in done or (sel and not any(s in job.key for s in sel)):
+    for job in jobs(plane_levels, free_levels):
+        if sel and not any(s in job.key for s in sel):
+            continue
+        if job.key in done and not redo:
             continue
         if budget_s is not None and time.perf_counter() - t0 > budget_s:
             log(f"budget of {budget_s:.0f} s spent: stopping before {job.key}")
@@ -369,6 +382,10 @@ def generate(out: Path, only: Iterable[str] | None = None,
         log(f"{job.key} ...")
         row = job.run()
         row["provenance"] = provenance()
+        old_rows = [r for r in data["rows"] if row_key(r) == job.key]
+        if old_rows:
+            row["supersedes"] = [_brief(r) for r in old_rows]
+            data["rows"] = [r for r in data["rows"] if row_key(r) != job.key]
         data["rows"].append(row)
         _summarise(data, plane_levels)
         out.parent.mkdir(parents=True, exist_ok=True)
@@ -436,15 +453,19 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--only", nargs="*", default=None,
                     help="substrings of row keys, e.g. 'free:N=4,s=2.05' or 'plane'")
     ap.add_argument("--plane-levels", type=int, nargs="+", default=list(LEVELS))
+    ap.add_argument("--free-levels", type=int, nargs=3, default=list(FREE_LEVELS))
+    ap.add_argument("--redo", action="store_true",
+                    help="recompute the --only rows even if present (replacing them)")
     ap.add_argument("--budget", type=float, default=None, help="wall-time budget (s)")
     ap.add_argument("--list", action="store_true", help="list the row keys and exit")
     a = ap.parse_args(argv)
     if a.list:
-        for j in jobs(tuple(a.plane_levels)):
+        for j in jobs(tuple(a.plane_levels), tuple(a.free_levels)):
             print(j.key)
         return
     generate(a.out, a.only, tuple(a.plane_levels), a.budget,
-             log=lambda m: print(f"[{time.strftime('%H:%M:%S')}] {m}", flush=True))
+             log=lambda m: print(f"[{time.strftime('%H:%M:%S')}] {m}", flush=True),
+             free_levels=tuple(a.free_levels), redo=a.redo)
 
 
 if __name__ == "__main__":
