@@ -75,6 +75,12 @@ SCHEMA = "sdfiber.bem_chains/1"
 DEFAULT_PATH = Path(__file__).resolve().parents[1] / "data" / "bem_chains.json"
 #: accuracy the BEM is claimed to (issue 11): relative error of Ω ≤ 1e-3
 OMEGA_BOUND = 1e-3
+#: level-independent accuracy floor of the BEM (relative, on Ω): the quadrature, which mesh
+#: refinement does not see.  The doublet rows against the exact doublet
+#: (reference.two_sphere): off by 1.3e-5 (s = 2.05), 9e-6 (2.5), 1.0e-5 (3) where the mesh
+#: estimates are 1.2e-6, 7e-6, 9e-6 (levels 1-3); bem_sphere: finest level within
+#: 2e-5 … 5e-5 of the exact sphere values.  Users of the table add it to error_estimate
+ACCURACY_FLOOR = 5e-5
 #: absolute bound claimed for the centroid velocities U, V (γ̇ a units): 1e-3 of the
 #: ambient speed difference across a sphere (2 γ̇ a), i.e. 1e-3 · 2 = 2e-3; V is a small
 #: difference (zero far from the wall) so only an absolute bound makes sense
@@ -326,7 +332,14 @@ def header(plane_levels: tuple[int, ...] = LEVELS) -> dict[str, Any]:
         "omega_bound": OMEGA_BOUND, "velocity_bound": VELOCITY_BOUND,
         "error_estimate": "|Richardson step| with the observed order (or |q2 - q1| when "
                           "the level sequence is not monotone / the order is outside [2, 8])"
-                          "; two levels: |q1 - q0|",
+                          "; two levels: |q1 - q0|.  A mesh-refinement estimate only: add "
+                          "the accuracy floor",
+        "accuracy_floor": {
+            "relative": ACCURACY_FLOOR,
+            "why": "level-independent quadrature error: the N = 2 rows are 1.3e-5 "
+                   "(s = 2.05), 9e-6 (2.5), 1.0e-5 (3) off the exact doublet "
+                   "(reference.two_sphere) with mesh estimates 1.2e-6 ... 9e-6; "
+                   "bem_sphere: finest level within 2e-5 ... 5e-5 of exact"},
     }
 
 
@@ -344,7 +357,8 @@ def _summarise(data: dict[str, Any], plane_levels: tuple[int, ...]) -> None:
     data["header"]["not_shipped"] = [j.key for j in jobs(plane_levels) if j.key not in have]
     data["header"]["not_shipped_reason"] = (
         "not computed within the generation budget (about 75 min of one core for the "
-        "whole table); regenerate with python -m reference.bem.tables --only KEY")
+        "whole table); regenerate with python -m reference.bem.tables --only KEY"
+        if data["header"]["not_shipped"] else "none: every row of jobs() is shipped")
 
 
 def generate(out: Path, only: Iterable[str] | None = None,
@@ -446,6 +460,17 @@ def period_error(row: dict[str, Any]) -> float:
     return 0.5 * (a["error_estimate"] / abs(a["value"]) + b["error_estimate"] / abs(b["value"]))
 
 
+def refresh_header(out: Path, plane_levels: tuple[int, ...] = LEVELS) -> None:
+    """Rewrite the header of ``out`` with the current code's (rows untouched; the old
+    header's provenance goes to ``previous_runs``)."""
+    old = json.loads(out.read_text())
+    data = {"header": header(plane_levels), "rows": old["rows"]}
+    data["header"]["previous_runs"] = old["header"].get("previous_runs", []) + [
+        {k: old["header"].get(k) for k in ("git_commit", "date", "machine")}]
+    _summarise(data, plane_levels)
+    out.write_text(json.dumps(data, indent=1, ensure_ascii=False) + "\n")
+
+
 def main(argv: list[str] | None = None) -> None:
     """Command line: ``python -m reference.bem.tables --out PATH [--only KEY ...]``."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -458,7 +483,12 @@ def main(argv: list[str] | None = None) -> None:
                     help="recompute the --only rows even if present (replacing them)")
     ap.add_argument("--budget", type=float, default=None, help="wall-time budget (s)")
     ap.add_argument("--list", action="store_true", help="list the row keys and exit")
+    ap.add_argument("--header-only", action="store_true",
+                    help="rewrite the header of --out with the current code and exit")
     a = ap.parse_args(argv)
+    if a.header_only:
+        refresh_header(a.out, tuple(a.plane_levels))
+        return
     if a.list:
         for j in jobs(tuple(a.plane_levels), tuple(a.free_levels)):
             print(j.key)
