@@ -328,7 +328,7 @@ def header(plane_levels: tuple[int, ...] = LEVELS) -> dict[str, Any]:
                  "Ω < 0 tumbling (CONVENTIONS.md); wall: no-slip plane y = 0",
         "levels": {"free (default)": list(FREE_LEVELS), "symmetry": list(LEVELS),
                    "plane": list(plane_levels),
-                   "note": "each row lists its own levels (some free rows: 0, 1, 2)"},
+                   "note": "each row lists its own levels"},
         "omega_bound": OMEGA_BOUND, "velocity_bound": VELOCITY_BOUND,
         "error_estimate": "|Richardson step| with the observed order (or |q2 - q1| when "
                           "the level sequence is not monotone / the order is outside [2, 8])"
