@@ -15,7 +15,7 @@ from typing import Any
 from report.summary import cases_of, kind, one_line
 
 #: how long each suite takes on two cores (the harness's own estimate, README)
-SUITE_TIME = {"quick": "≈ 4 min", "standard": "≈ 25 min", "full": "several hours"}
+SUITE_TIME = {"quick": "≈ 4 min", "standard": "≈ 25–35 min", "full": "several hours"}
 SUITE_CMD = {"quick": "sdfiber bench",
              "standard": "sdfiber bench run --suite standard --out results_std",
              "full": "sdfiber bench run --suite full --out results_full"}
