@@ -516,3 +516,40 @@ def plane_cell_viscosity(ctx: RunContext) -> CaseResult:
             "the wall shear force's excess equal the bodies' stresslet (incl. the force "
             "dipole of a fiber's spheres); round-off only"))
     return CaseResult(metrics=metrics, params={"H": H, "area": w.area})
+
+
+@register(
+    "plane_slab_reciprocity",
+    suite="quick",
+    solver="sd.slab.pair_residual (two-wall residual of the pair mobility, Hankel quadrature)",
+    reference="Lorentz reciprocity G_ij(x1, x2) = G_ji(x2, x1) of the slab Green's function "
+    "and its covariance under rotations about the wall normal (theorems)",
+    description="Pair residual between two planes at random positions: reciprocity and "
+    "rotation covariance, entry by entry.",
+)
+def plane_slab_reciprocity(ctx: RunContext) -> CaseResult:
+    """The symmetry of the assembled pair, which the grand matrix's own transpose cannot
+    see (its (b, a) block is built as the (a, b) block's transpose)."""
+    from sd.slab import pair_residual
+
+    rng = np.random.default_rng(18)
+    H = 6.0
+    recip, rot = 0.0, 0.0
+    for _ in range(5):
+        dx, dz = rng.uniform(-4.0, 4.0, 2)
+        y1, y2 = rng.uniform(1.0, H - 1.0, 2)
+        M1 = pair_residual(dx, dz, y1, y2, H)
+        M2 = pair_residual(-dx, -dz, y2, y1, H)
+        recip = max(recip, float(np.abs(M1 - M2.T).max() / np.abs(M1).max()))
+        c, s = math.cos(0.9), math.sin(0.9)
+        R = np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])  # rotation about y
+        d = R @ np.array([dx, 0.0, dz])
+        M3 = pair_residual(d[0], d[2], y1, y2, H)
+        rot = max(rot, float(np.abs(M3 - R @ M1 @ R.T).max() / np.abs(M1).max()))
+    return CaseResult(metrics=[
+        Metric("reciprocity: max |M(x1,x2) − M(x2,x1)ᵀ| / max |M|", recip, 0.0, 1e-10,
+               absolute=True, reason="Lorentz reciprocity of the Stokes Green's function "
+               "between two walls; the quadrature is the same on both sides, so round-off"),
+        Metric("rotation about e_y: max |M(Rd) − R M Rᵀ| / max |M|", rot, 0.0, 1e-10,
+               absolute=True, reason="the slab is isotropic in x-z: covariance, round-off"),
+    ], params={"H": H, "pairs": 5})

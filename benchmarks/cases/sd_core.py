@@ -386,3 +386,42 @@ def repulsion_pair_forces(ctx: RunContext) -> CaseResult:
                reason="Newton's third law: the pair forces sum to zero (the plane's "
                "reaction removed); round-off only"),
     ], params={"F0": rep.F0, "tau": rep.tau, "gaps": [0.01, 0.03, 0.03]})
+
+
+@register(
+    "mobility_pair_blocks",
+    suite="quick",
+    solver="sd.mobility.pair_block (the far-field FTS pair mobility M∞, numba)",
+    reference="reference.blake.free_pair_reference: the Oseen tensor with the Faxén "
+    "operators applied symbolically (sympy), the free part of Blake's image system",
+    description="Every block (UF … ES) of the unbounded pair mobility at random separations "
+    "r = 2 … 12.",
+)
+def mobility_pair_blocks(ctx: RunContext) -> CaseResult:
+    """Max relative error per block type over 12 random separations.
+
+    Two spheres alone cannot see an error of M∞ (SD subtracts R2B∞ and adds M∞⁻¹, so
+    the exact two-sphere result survives any M∞): the blocks are checked directly.
+    """
+    from reference import blake as rb
+    from sd.mobility import pair_block
+
+    rng = np.random.default_rng(17)
+    rows = {"U": slice(0, 3), "Ω": slice(3, 6), "E": slice(6, 11)}
+    cols = {"F": slice(0, 3), "T": slice(3, 6), "S": slice(6, 11)}
+    worst = {f"{a}{b}": 0.0 for a in rows for b in cols}
+    for _ in range(12):
+        d = rng.normal(size=3)
+        r = rng.uniform(2.0, 12.0) * d / np.linalg.norm(d)
+        ref, got = rb.free_pair_reference(r), pair_block(r)
+        for rk, rs in rows.items():
+            for ck, cs in cols.items():
+                scale = np.abs(ref[rs, cs]).max()
+                worst[rk + ck] = max(worst[rk + ck], float(np.abs(got[rs, cs] - ref[rs, cs]).max()
+                                                           / scale))
+    return CaseResult(metrics=[
+        Metric(f"{k}: max relative block error", v, 0.0, 1e-10, absolute=True,
+               reason="an independent symbolic derivation of the same Faxén algebra in double "
+               "precision: round-off only (observed ~1e-15); a 0.3 % coefficient error is "
+               "seven orders above") for k, v in worst.items()],
+        params={"separations": 12, "range": [2.0, 12.0]})
