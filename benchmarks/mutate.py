@@ -169,7 +169,7 @@ MUTATIONS: tuple[Mutation, ...] = (
              "sign = 1.0 if (k, l, m) in", "sign = -1.0 if (k, l, m) in",
              "rigid constraint (3D): Omega x d with the wrong orientation (both signs)"),
     # --- observables --------------------------------------------------------------------
-    Mutation("observables_dipole_sign", "sd/observables.py",
+    Mutation("observables_dipole_sign", "sd/stresslet.py",
              "dip = 0.5 * (d[:, :, None] * f[:, None, :]",
              "dip = -0.5 * (d[:, :, None] * f[:, None, :]",
              "body stresslet: sign of the force dipole of a fiber's spheres"),
@@ -304,7 +304,8 @@ FIRST_BY_FILE: dict[str, tuple[str, ...]] = {
     "sd/lubrication.py": ("rigid_doublet", "two_sphere_resistance", "free_pair_shear"),
     "sd/mobility.py": ("mobility_pair_blocks", "two_sphere_mobility", "jeffery_unbounded"),
     "sd/rigid.py": ("monolayer_reduction", "rigid_doublet", "jeffery_unbounded"),
-    "sd/observables.py": ("plane_cell_viscosity", "wall_cell_empty"),
+    "sd/observables.py": ("timestep_convergence", "jeffery_unbounded"),
+    "sd/stresslet.py": ("plane_cell_viscosity", "suspension_bulk_vs_walls"),
     "sd/solver.py": ("wall_cell_empty", "plane_cell_viscosity"),
     "sd/forces.py": ("repulsion_pair_forces",),
     "sd/lees_edwards.py": ("lees_edwards_supercell",),

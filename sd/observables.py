@@ -10,6 +10,7 @@ from scipy.interpolate import CubicHermiteSpline
 
 from sd.integrate import Trajectory
 from sd.solver import State
+from sd.stresslet import body_moment
 
 __all__ = ["rotation_period", "half_turn_times", "body_stresslet"]
 
@@ -54,12 +55,8 @@ def rotation_period(traj: Trajectory, fiber: int = 0) -> float:
 def body_stresslet(state: State, body: np.ndarray, centers: np.ndarray) -> np.ndarray:
     """Particle stresslet of each body (n_bodies, 3, 3) from a solve's sphere quantities.
 
-    Batchelor's stresslet is the symmetric, traceless first moment of the traction over the
-    body's surface; over the spheres k of a body with centroid c,
-
-        S_b = Σ_k [S_k + ½(d_k F_k + F_k d_k) − ⅓ (d_k · F_k) I],   d_k = x_k − c,
-
-    S_k the sphere's stresslet about its own centre (``state.stresslet``) and F_k the
+    :func:`sd.stresslet.body_moment` (Batchelor's stresslet over the spheres k of a body),
+    with S_k the sphere's stresslet about its own centre (``state.stresslet``) and F_k the
     hydrodynamic force on it (``state.sphere_force``).  In a rigid fiber the F_k are
     balanced by the constraint forces; in the paper's scheme (:mod:`sd.penalty`) by the
     inter-sphere forces, whose dipole so enters the fiber's stress.  ``body`` (N,) owner
@@ -75,8 +72,4 @@ def body_stresslet(state: State, body: np.ndarray, centers: np.ndarray) -> np.nd
     d[:, :2] = state.positions[:, :2] - c[body]
     f = np.zeros((body.size, 3))
     f[:, :2] = state.sphere_force
-    dip = 0.5 * (d[:, :, None] * f[:, None, :] + f[:, :, None] * d[:, None, :])
-    dip -= np.einsum("ki,ki->k", d, f)[:, None, None] / 3.0 * np.eye(3)
-    out = np.zeros((nb, 3, 3))
-    np.add.at(out, body, state.stresslet + dip)
-    return out
+    return body_moment(state.stresslet, d, f, body, nb)

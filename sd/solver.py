@@ -27,6 +27,7 @@ from sd.assembly import add_pair_blocks, pair_locations, position_map
 from sd.linalg import blas_threads, spd_factor_solve, spd_inverse, spd_solve
 from sd.mobility import BASIS, grand_mobility
 from sd.rigid import active_index, component_index, constraint_matrix
+from sd.stresslet import body_moment
 from sd.system import System, as_bool
 from sd.walls import Walls
 
@@ -521,9 +522,7 @@ def _solve_at(
     c3 = np.zeros((nb, 3))
     c3[:, :2] = centers[:nb, :2]
     d = x[:n_m] - c3[body[:n_m]]
-    dip = 0.5 * (np.einsum("ni,nj->nij", d, f_on) + np.einsum("ni,nj->nji", d, f_on))
-    body_s = np.zeros((nb, 3, 3))
-    np.add.at(body_s, body[:n_m], stresslet[:n_m] + dip)
+    body_s = body_moment(stresslet[:n_m], d, f_on, body[:n_m], nb)
     nf = len(system.fibers)
     # kinematic rows: [U of every sphere (2 or 3 each) | Ω of every sphere (Ωz, or 3)]
     du, dw = (2, 1) if mono else (3, 3)
