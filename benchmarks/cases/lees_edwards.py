@@ -178,5 +178,27 @@ def lees_edwards_supercell(ctx: RunContext) -> CaseResult:
                               1.0, None, reason=f"informational: {t_s0:.3f} s vs {t_s1:.3f} s "
                               f"(+ {t_new:.3f} s to rebuild the lattice tables for a new s)"))
         ctx.progress(f"{label}: s=0 {t_s0:.3f} s, s≠0 {t_s1:.3f} s, new offset {t_new:.3f} s")
+    metrics.append(_image_row_velocity())
     return CaseResult(metrics=metrics, params={"box": L.tolist(), "supercell_box": L3.tolist(),
                                                "flat_box": Lf.tolist()}, data=data)
+
+
+def _image_row_velocity() -> Metric:
+    """The Lees–Edwards boundary condition itself: the image row above must move with the
+    flow.  A point advected by u∞ = γ̇ y e_x (CONVENTIONS.md) at height y has its image at
+    y + Ly, where the flow is faster by γ̇ Ly, so ds/dt = +γ̇ Ly (mod Lx jumps aside)."""
+    import sd
+
+    rate, box = 0.7, sd.Box(12.0, 10.0, 10.0)
+    system = sd.System(spheres=[sd.Sphere((1.0, 1.0))], box=box, flow=sd.SimpleShear(rate))
+    h = 1e-3
+    v = []
+    for t in (0.1, 0.9, 2.3):
+        ds = system.strain_offset(t + h) - system.strain_offset(t)
+        ds -= box.lx * round(ds / box.lx)  # a wrap through Lx is no motion
+        v.append(ds / h)
+    return Metric("image row velocity ds/dt (System.strain_offset), worst of 3 times",
+                  min(v, key=lambda q: -abs(q - rate * box.ly)), rate * box.ly, 1e-9,
+                  reason="kinematics of the sheared lattice: the images must move with the flow "
+                  "u = γ̇ y e_x, faster by γ̇ Ly one cell up; s(t) is linear in t, so the "
+                  "difference quotient is exact to round-off (1e-9 relative)")
