@@ -245,7 +245,8 @@ class SpectralClock:
 @register(
     "timestep_convergence",
     suite="quick",
-    solver="sd: far-field FTS, a_r = 4 chain, RK4 and forward Euler",
+    solver="sd: far-field FTS, a_r = 4 chain, RK4, AB2 (the suspensions' integrator) and "
+    "forward Euler",
     reference="time-integrator-free θ(t) and T from the Fourier-integrated 1/|Ω(θ)| (192 angles)",
     description=(
         "Time-step convergence: global error of θ at a fixed time (observed order) and the "
@@ -255,13 +256,15 @@ class SpectralClock:
     ),
 )
 def timestep_convergence(ctx: RunContext) -> CaseResult:
-    """Observed temporal order of RK4 and Euler."""
+    """Observed temporal order of RK4, AB2 and Euler (AB2's band 1.7-2.3 like the issue's
+    for the others: its formal global order is 2, with an Euler first step)."""
     n = 4
     theta0 = math.pi / 2
     clock = SpectralClock(n, 192)
     coarse = SpectralClock(n, 96)
     T_ref = clock.period
-    schedules = {"rk4": [1.6, 0.8, 0.4, 0.2], "euler": [0.1, 0.05, 0.025, 0.0125]}
+    schedules = {"rk4": [1.6, 0.8, 0.4, 0.2], "euler": [0.1, 0.05, 0.025, 0.0125],
+                 "ab2": [0.4, 0.2, 0.1, 0.05]}
     if ctx.suite == "full":
         schedules["euler"].append(0.00625)
         schedules["rk4"].append(0.1)
@@ -286,7 +289,7 @@ def timestep_convergence(ctx: RunContext) -> CaseResult:
         ),
     ]
     data: dict = {"T_ref": T_ref, "t_star": t_star, "theta_ref": th_ref}
-    bands = {"rk4": (3.5, 4.5), "euler": (0.8, 1.2)}
+    bands = {"rk4": (3.5, 4.5), "euler": (0.8, 1.2), "ab2": (1.7, 2.3)}
     for method, dts in schedules.items():
         phase_err, period_err = [], []
         for dt in dts:
@@ -313,7 +316,7 @@ def timestep_convergence(ctx: RunContext) -> CaseResult:
             Metric(
                 f"observed order {method} (period)",
                 q,
-                2.0 if method == "euler" else 4.0,
+                {"euler": 2.0, "ab2": 2.0}.get(method, 4.0),
                 None,
                 reason="informational: Euler's first-order period error cancels over a "
                 "period (see description), so 2 is expected",
