@@ -121,7 +121,9 @@ def test_paper_figures_say_which_suite(quick: tuple[str, dict]) -> None:
     for key in ("Fig 3", "Fig 4", "Fig 5", "Fig 6", "Fig 7", "Fig 8a", "Fig 8b", "Fig 9",
                 "Fig 10"):
         assert f"### {key}:" in paper
-    assert "--suite standard" in paper and "≈ 25 min" in paper and "hours" in paper
+    from report.paper import SUITE_TIME
+
+    assert "--suite standard" in paper and SUITE_TIME["standard"] in paper and "hours" in paper
 
 
 def test_shared_reasons_stated_once(quick: tuple[str, dict]) -> None:
