@@ -24,6 +24,7 @@ import argparse
 import base64
 import html
 import json
+import math
 import re
 from collections import Counter
 from pathlib import Path
@@ -113,9 +114,34 @@ def compress_reason(r: str, labels: dict[str, str]) -> str:
     return r
 
 
+#: most metric rows shown per case: a case with more shows its failures and its tightest
+#: checks (largest |error| / tolerance), and says how many passing rows it left out
+MAX_ROWS = 20
+
+
+def _tightness(m: dict[str, Any]) -> float:
+    """Sort key: failures first, then checks by |error| / tolerance, information last."""
+    if m.get("passed") is False:
+        return math.inf
+    tol, err = m.get("tolerance"), m.get("signed_error")
+    if m.get("passed") is None or tol is None or err is None:
+        return -1.0
+    return abs(err) / tol if tol > 0 else (math.inf if err else 0.0)
+
+
+def shown_metrics(ms: list[dict[str, Any]]) -> tuple[list[dict[str, Any]], int]:
+    """The metrics a case table shows (at most MAX_ROWS, in their order) and how many
+    passing or information rows were left out (every metric stays in results.json)."""
+    if len(ms) <= MAX_ROWS:
+        return ms, 0
+    keep = set(sorted(range(len(ms)), key=lambda i: -_tightness(ms[i]))[:MAX_ROWS])
+    keep |= {i for i, m in enumerate(ms) if m.get("passed") is False}
+    return [m for i, m in enumerate(ms) if i in keep], len(ms) - len(keep)
+
+
 def metric_blocks(case: dict[str, Any]) -> list[Block]:
     """The case's metric table, each shared reason stated once above it."""
-    ms = case.get("metrics", [])
+    ms, left_out = shown_metrics(case.get("metrics", []))
     if not ms:
         return []
     labels, texts = reason_notes(ms)
@@ -144,6 +170,10 @@ def metric_blocks(case: dict[str, Any]) -> list[Block]:
             row.append(rtext)
         rows.append(row)
     blocks.append(("table", (head, rows)))
+    if left_out:
+        blocks.append(("p", f"*{left_out} further rows (passing checks with more margin, or "
+                            "information) are left out here; every metric is in "
+                            "`results.json`.*"))
     return blocks
 
 

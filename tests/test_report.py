@@ -18,7 +18,7 @@ from typing import Any
 import pytest
 
 from report import samples, style
-from report.build import build_report, compress_reason, reason_notes
+from report.build import build_report, compress_reason, reason_notes, shown_metrics
 
 DATA = Path(__file__).parent / "data" / "results_quick_metrics.json.gz"
 
@@ -132,7 +132,7 @@ def test_shared_reasons_stated_once(quick: tuple[str, dict]) -> None:
         sec = md[_pos(md, f"### {case['name']} — "):]
         nxt = re.search(r"\n### |\n## ", sec[5:])
         sec = sec[: nxt.start() + 5] if nxt else sec
-        labels, _ = reason_notes(case["metrics"])
+        labels, _ = reason_notes(shown_metrics(case["metrics"])[0])
         for reason in labels:
             assert sec.count(reason) <= 1, (case["name"], reason[:60])
             assert sec.count(compress_reason(reason, labels)) == 1, (case["name"], reason[:60])
@@ -169,3 +169,16 @@ def test_missing_results_and_wrong_schema(tmp_path: Path) -> None:
     (tmp_path / "bad.json").write_text(json.dumps({"schema": "other/1"}))
     with pytest.raises(ValueError, match="schema"):
         build_report(tmp_path / "bad.json", tmp_path / "r")
+
+
+def test_long_case_tables_keep_failures_and_tightest_checks() -> None:
+    """A case with more than MAX_ROWS metrics shows every failure and its tightest checks."""
+    from report.build import MAX_ROWS
+
+    ms = [{"name": f"m{i}", "passed": True, "tolerance": 1.0, "signed_error": i / 100}
+          for i in range(MAX_ROWS + 20)]
+    ms[3] = {"name": "bad", "passed": False, "tolerance": 1.0, "signed_error": 5.0}
+    shown, left = shown_metrics(ms)
+    names = [m["name"] for m in shown]
+    assert len(shown) == MAX_ROWS and left == 20 and "bad" in names
+    assert f"m{MAX_ROWS + 19}" in names and "m0" not in names
