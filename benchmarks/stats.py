@@ -33,6 +33,13 @@ def error_bar_problem(sigma: float, n_independent: int) -> str:
     return ""
 
 
+def z_score(diff: float, sigma: float, n_independent: int, floor: float) -> float:
+    """diff / max(σ, floor), or NaN when the error bar is unusable (:func:`error_bar_problem`)."""
+    if error_bar_problem(sigma, n_independent):
+        return math.nan
+    return diff / max(sigma, floor)
+
+
 def difference_check(name: str, diff: float, sigma: float, n_independent: int, *,
                      floor: float, reason: str, z: float = 2.0,
                      check: bool = True) -> Metric:
@@ -43,7 +50,7 @@ def difference_check(name: str, diff: float, sigma: float, n_independent: int, *
     advance with its reason in ``reason``; ``check=False`` makes it information.
     """
     problem = error_bar_problem(sigma, n_independent)
-    zval = math.nan if problem else diff / max(sigma, floor)
+    zval = z_score(diff, sigma, n_independent, floor)
     txt = (f"d = {diff:.4g} ± {sigma:.2g} ({n_independent} independent samples, σ floor "
            f"{floor:.2g})" + (f"; UNUSABLE: {problem}" if problem else f"; z = {zval:.2f}"))
     return Metric(f"{name}: −z", -zval, -z, 0.0 if check else None, bound=True,

@@ -295,6 +295,18 @@ def _block_index(n: int, i: int) -> np.ndarray:
 #: 11×11 block slices: rows U, Ω, E; columns F, T, S
 _ROWS = {"U": slice(0, 3), "Ω": slice(3, 6), "E": slice(6, 11)}
 _COLS = {"F": slice(0, 3), "T": slice(3, 6), "S": slice(6, 11)}
+
+
+def block_type_errors(R: np.ndarray, G: np.ndarray, prefix: str,
+                      worst: dict[str, float]) -> None:
+    """Update ``worst[prefix + "UF"]`` … with max |G − R| / max |R| of each block type of
+    one 11×11 block (absolute where the reference block type is zero)."""
+    for rk, rs in _ROWS.items():
+        for ck, cs in _COLS.items():
+            scale = np.abs(R[rs, cs]).max()
+            d = np.abs(G[rs, cs] - R[rs, cs]).max()
+            key = f"{prefix}{rk}{ck}"
+            worst[key] = max(worst.get(key, 0.0), float(d / scale if scale > 0 else d))
 #: both sides evaluate exact closed forms in double precision (observed ≲ 2e-15); 1e-10
 #: leaves five orders for round-off and is eight orders below any coefficient error
 BLAKE_TOL = 1e-10
@@ -333,14 +345,8 @@ def plane_blake_blocks(ctx: RunContext) -> CaseResult:
             for a in range(n):
                 for b in range(n):
                     ia, ib = _block_index(n, a), _block_index(n, b)
-                    R, G = ref[np.ix_(ia, ib)], got[np.ix_(ia, ib)]
-                    for rk, rs in _ROWS.items():
-                        for ck, cs in _COLS.items():
-                            scale = np.abs(R[rs, cs]).max()
-                            key = f"{'self' if a == b else 'pair'} {rk}{ck}"
-                            err = (np.abs(G[rs, cs] - R[rs, cs]).max() / scale if scale > 0
-                                   else np.abs(G[rs, cs]).max())
-                            worst[key] = max(worst.get(key, 0.0), float(err))
+                    block_type_errors(ref[np.ix_(ia, ib)], got[np.ix_(ia, ib)],
+                                      "self " if a == b else "pair ", worst)
     metrics = [Metric(f"{k}: max relative block error", v, 0.0, BLAKE_TOL, absolute=True,
                       reason="independent symbolic derivation of the same image system; "
                       "round-off only (BLAKE_TOL)") for k, v in sorted(worst.items())]
@@ -535,14 +541,14 @@ def plane_slab_reciprocity(ctx: RunContext) -> CaseResult:
     rng = np.random.default_rng(18)
     H = 6.0
     recip, rot = 0.0, 0.0
+    c, s = math.cos(0.9), math.sin(0.9)
+    R = np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])  # rotation about y
     for _ in range(5):
         dx, dz = rng.uniform(-4.0, 4.0, 2)
         y1, y2 = rng.uniform(1.0, H - 1.0, 2)
         M1 = pair_residual(dx, dz, y1, y2, H)
         M2 = pair_residual(-dx, -dz, y2, y1, H)
         recip = max(recip, float(np.abs(M1 - M2.T).max() / np.abs(M1).max()))
-        c, s = math.cos(0.9), math.sin(0.9)
-        R = np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])  # rotation about y
         d = R @ np.array([dx, 0.0, dz])
         M3 = pair_residual(d[0], d[2], y1, y2, H)
         rot = max(rot, float(np.abs(M3 - R @ M1 @ R.T).max() / np.abs(M1).max()))

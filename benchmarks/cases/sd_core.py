@@ -366,10 +366,12 @@ def repulsion_pair_forces(ctx: RunContext) -> CaseResult:
                 f_ref[i] += fij
                 f_ref[j] -= fij
                 W_ref += np.outer(d, fij)
+    f_plane = np.zeros((3, 2))
     for i in range(3):  # the plane y = 0 pushes up
         gap = x[i, 1] - 1.0
         if gap < rep.gap_cutoff:
-            f_ref[i, 1] += law(gap)
+            f_plane[i, 1] = law(gap)
+    f_ref += f_plane
     scale = np.abs(f_ref).max()
     return CaseResult(metrics=[
         Metric("forces: max |F − F_eq7| / max |F|", float(np.abs(f - f_ref).max() / scale),
@@ -379,9 +381,7 @@ def repulsion_pair_forces(ctx: RunContext) -> CaseResult:
                float(np.abs(W - W_ref).max() / np.abs(W_ref).max()), 0.0, 1e-12,
                absolute=True, reason="Σ r_αβ ⊗ F_αβ by hand: round-off only"),
         Metric("action-reaction: |Σ pair forces| / max |F|",
-               float(np.abs((f - np.array([[0.0, law(x[i, 1] - 1.0)]
-                                           if x[i, 1] - 1.0 < rep.gap_cutoff else [0.0, 0.0]
-                                           for i in range(3)])).sum(0)).max() / scale),
+               float(np.abs((f - f_plane).sum(0)).max() / scale),
                0.0, 1e-12, absolute=True,
                reason="Newton's third law: the pair forces sum to zero (the plane's "
                "reaction removed); round-off only"),
@@ -403,22 +403,16 @@ def mobility_pair_blocks(ctx: RunContext) -> CaseResult:
     Two spheres alone cannot see an error of M∞ (SD subtracts R2B∞ and adds M∞⁻¹, so
     the exact two-sphere result survives any M∞): the blocks are checked directly.
     """
+    from benchmarks.cases.plane import block_type_errors
     from reference import blake as rb
     from sd.mobility import pair_block
 
     rng = np.random.default_rng(17)
-    rows = {"U": slice(0, 3), "Ω": slice(3, 6), "E": slice(6, 11)}
-    cols = {"F": slice(0, 3), "T": slice(3, 6), "S": slice(6, 11)}
-    worst = {f"{a}{b}": 0.0 for a in rows for b in cols}
+    worst: dict[str, float] = {}
     for _ in range(12):
         d = rng.normal(size=3)
         r = rng.uniform(2.0, 12.0) * d / np.linalg.norm(d)
-        ref, got = rb.free_pair_reference(r), pair_block(r)
-        for rk, rs in rows.items():
-            for ck, cs in cols.items():
-                scale = np.abs(ref[rs, cs]).max()
-                worst[rk + ck] = max(worst[rk + ck], float(np.abs(got[rs, cs] - ref[rs, cs]).max()
-                                                           / scale))
+        block_type_errors(rb.free_pair_reference(r), pair_block(r), "", worst)
     return CaseResult(metrics=[
         Metric(f"{k}: max relative block error", v, 0.0, 1e-10, absolute=True,
                reason="an independent symbolic derivation of the same Faxén algebra in double "

@@ -42,7 +42,7 @@ from scipy.integrate import trapezoid
 
 import sd
 from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
-from benchmarks.stats import MIN_INDEPENDENT, difference_check, error_bar_problem
+from benchmarks.stats import MIN_INDEPENDENT, difference_check, error_bar_problem, z_score
 from sd.suspension import areal_fraction
 from sd.timeseries import block_average, combine, mser_truncation
 
@@ -405,10 +405,10 @@ RECORDED: dict[tuple[str, str], tuple[str, str]] = {
 
 
 def _significant(d: float, sigma: float, n: int) -> bool | None:
-    """d > 0 at z ≥ CLAIM_Z with a usable error bar; None when the error bar is unusable."""
-    if error_bar_problem(sigma, n):
-        return None
-    return d >= CLAIM_Z * max(sigma, ETA_SIGMA_FLOOR)
+    """d > 0 at z ≥ CLAIM_Z (:func:`benchmarks.stats.z_score`); None when the error bar is
+    unusable."""
+    z = z_score(d, sigma, n, ETA_SIGMA_FLOOR)
+    return None if math.isnan(z) else z >= CLAIM_Z
 
 
 def _claim(claim_id: str, st: dict[str, Any], found: str, detail: str) -> Metric:
