@@ -448,10 +448,12 @@ class System:
         above a single plane, and 1 (6πμa² per time unit) with no flow (a periodic box, or
         walls / a plane at rest: a repulsion must not vanish with the shear)."""
         if isinstance(self.walls, PlaneWall):
-            return 6.0 * math.pi * (self.walls.shear_rate if self.walls.shear_rate > 0 else 1.0)
-        if self.walls is not None:
-            return 6.0 * math.pi * (self.walls.speed if self.walls.speed > 0 else 1.0)
-        return 6.0 * math.pi * (self.flow.rate if self.flow.rate > 0 else 1.0)
+            u_ref = self.walls.shear_rate
+        elif self.walls is not None:
+            u_ref = self.walls.speed
+        else:
+            u_ref = self.flow.rate
+        return 6.0 * math.pi * (u_ref if u_ref > 0 else 1.0)
 
     def loads(self, centers: np.ndarray, angles: np.ndarray, t: float = 0.0,
               sphere_forces: np.ndarray | None = None) -> np.ndarray:
