@@ -236,7 +236,7 @@ def load_cases() -> dict[str, Case]:
     return CASES
 
 
-def claim_metric(claim_id: str, cell: str, found: str, recorded: str, reason: str,
+def claim_metric(claim_id: str, cell: str, found: str, recorded: str | None, reason: str,
                  detail: str = "", label: str = "") -> Metric:
     """A paper claim (``benchmarks.claims`` id) as a check of its recorded outcome.
 
@@ -246,20 +246,22 @@ def claim_metric(claim_id: str, cell: str, found: str, recorded: str, reason: st
     is recorded so (the measured cause when not reproduced); ``detail`` the
     numbers behind ``found``; ``label`` qualifies the name (e.g. ``"a_r=4"``).
     The metric fails when the measured outcome changes:
-    a change must be re-argued in the commit.
+    a change must be re-argued in the commit.  ``recorded=None``: no outcome is recorded
+    for this cell yet, and the metric is information (no verdict).
     """
     from benchmarks.claims import CLAIM_IDS
 
     if claim_id not in CLAIM_IDS:
         raise ValueError(f"claim_metric: unknown claim id {claim_id!r} (benchmarks/claims.py)")
     for arg, v in (("found", found), ("recorded", recorded)):
-        if v not in CLAIM_OUTCOMES:
+        if v not in CLAIM_OUTCOMES and not (arg == "recorded" and v is None):
             raise ValueError(f"claim_metric: {arg}={v!r} is not one of {CLAIM_OUTCOMES}")
+    ref = found if recorded is None else recorded
     m = Metric(f"claim {claim_id} [{cell}{', ' + label if label else ''}]",
                float(CLAIM_OUTCOMES.index(found)),
-               float(CLAIM_OUTCOMES.index(recorded)), 0.0,
+               float(CLAIM_OUTCOMES.index(ref)), None if recorded is None else 0.0,
                reason=f"{reason}{' — ' + detail if detail else ''}", absolute=True,
-               kind="claim", value_text=found, reference_text=recorded)
+               kind="claim", value_text=found, reference_text=recorded or "not recorded")
     m.claim_id, m.cell = claim_id, cell
     return m
 

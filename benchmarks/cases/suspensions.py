@@ -416,11 +416,9 @@ def _claim(claim_id: str, st: dict[str, Any], found: str, detail: str) -> Metric
 
     key = (claim_id, st["size"])
     if key not in RECORDED:
-        m = claim_metric(claim_id, "rows", found, "not tested",
-                         "no outcome recorded for this suite size yet (information)",
-                         detail=detail, label=f"{st['size']} study")
-        m.tolerance = None
-        return m
+        return claim_metric(claim_id, "rows", found, None,
+                            "no outcome recorded for this suite size yet (information)",
+                            detail=detail, label=f"{st['size']} study")
     recorded, why = RECORDED[key]
     return claim_metric(claim_id, "rows", found, recorded, why, detail=detail,
                         label=f"{st['size']} study")

@@ -221,10 +221,9 @@ def claim_metrics(rows: list[dict[str, Any]], cell: str) -> list[Metric]:
         label = f"a_r={a}" if a else "all a_r"
         rec = RECORDED.get((cid, cell, a))
         if rec is None:
-            m = claim_metric(cid, cell, found, found, "information: outcome not recorded yet "
+            m = claim_metric(cid, cell, found, None, "information: outcome not recorded yet "
                              "for this cell and a_r (benchmarks/cases/wall_claims.py)", detail,
                              label)
-            m.tolerance = None
         else:
             m = claim_metric(cid, cell, found, rec[0], rec[1], detail, label)
         out.append(m)
