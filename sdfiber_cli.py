@@ -95,9 +95,9 @@ def _warn(message: object) -> None:
 def _simulate(args: argparse.Namespace) -> int:
     import warnings
 
-    from sd.config import load_config
-    from sd.integrate import CheckpointWarning
-    from sd.runs import run_simulation
+    from sd.dynamics.integrate import CheckpointWarning
+    from sd.runs.config import load_config
+    from sd.runs.run import run_simulation
 
     cfg = load_config(args.config)
     if args.max_steps is not None and args.max_steps < 1:
@@ -123,7 +123,7 @@ def _simulate(args: argparse.Namespace) -> int:
 
 
 def _sweep(args: argparse.Namespace) -> int:
-    from sd.runs import load_sweep, run_sweep, summarise
+    from sd.runs.sweep import load_sweep, run_sweep, summarise
 
     sweep = load_sweep(args.sweep)
     if args.workers is not None and args.workers < 1:
@@ -153,7 +153,7 @@ def _sweep(args: argparse.Namespace) -> int:
     return code
 
 
-#: Default of ``sdfiber sweep --connect-timeout`` (seconds): sd.runs.SCHEDULER_TIMEOUT,
+#: Default of ``sdfiber sweep --connect-timeout`` (seconds): sd.runs.run.SCHEDULER_TIMEOUT,
 #: copied so that ``--help`` does not import the solver (tests check they agree).
 SCHEDULER_TIMEOUT = 5.0
 
@@ -220,7 +220,7 @@ def build_parser() -> argparse.ArgumentParser:
     sm = sub.add_parser(
         "simulate",
         help="run one simulation described by a TOML config",
-        description="Run one simulation described by a TOML config (schema: sd/config.py).",
+        description="Run one simulation described by a TOML config (schema: sd/runs/config.py).",
         epilog=RUN_EXIT_CODES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -238,7 +238,7 @@ def build_parser() -> argparse.ArgumentParser:
     sw = sub.add_parser(
         "sweep",
         help="run a sweep of independent simulations on Dask",
-        description="Run a sweep (base config x overrides; format: sd/runs.py) on Dask. "
+        description="Run a sweep (base config x overrides; format: sd/runs/run.py) on Dask. "
                     "Finished runs are skipped, unfinished ones resume from checkpoints.",
         epilog=RUN_EXIT_CODES,
         formatter_class=argparse.RawDescriptionHelpFormatter,

@@ -25,7 +25,8 @@ reflection.  :func:`check_green_function` verifies symbolically: no slip on y = 
 signs of h), ∇ₓ·G = 0, ∇ₓ×∇ₓ²G = 0 (∇²u is a pressure gradient: Stokes), and the
 reciprocity G_ij(x, y) = G_ji(y, x).
 
-Faxén operators (the same conventions as sd/mobility.py's M∞).  Source side (acting on y and
+Faxén operators (the same conventions as sd/farfield/mobility.py's M∞).  Source side (acting on y
+and
 on the second index of G), for a unit generalised force component:
 
     F_j:  v_i = (1 + ∇_y²/6) G_ij
@@ -38,7 +39,7 @@ receiver side (acting on x):
 
 b_m the orthonormal strain basis b1..b5 of CONVENTIONS.md.  Applied to the free part
 J(r)/8π this reproduces the unbounded pair block of M∞ (tests compare with
-``sd.mobility.pair_block``), which pins every sign convention; applied to the image part
+``sd.farfield.mobility.pair_block``), which pins every sign convention; applied to the image part
 (everything but J(r)) it gives the wall correction ΔM_αβ, including α = β (a sphere and its
 own image: the image part is regular at x = y).
 
@@ -58,7 +59,7 @@ and likewise at the source, so each block is a double surface integral of G itse
 evaluated with Gauss–Legendre × trapezoid quadrature and needs only the Blake tensor — an
 independent check of the derivative algebra above.
 
-:func:`kernel_source` prints the planar-frame closed forms used by ``sd/blake.py`` (entries
+:func:`kernel_source` prints the planar-frame closed forms used by ``sd/farfield/blake.py`` (entries
 as polynomials in e = R/|R|, t = h/|R|, s = 1/|R| with e₂ = 0, reduced by e₀² = 1 − e₁²);
 ``sd`` carries the printed text, so it has no sympy dependency.
 """
@@ -402,7 +403,7 @@ def faxen_quadrature_block(xa: np.ndarray, xb: np.ndarray, n_theta: int = 24,
     return out
 
 
-# ------------------------------------------------------------------ code for sd/blake.py
+# ------------------------------------------------------------------ code for sd/farfield/blake.py
 def _planar(p):
     """Canonical form with e₂ = 0 (the frame in which R lies in the x–y plane)."""
     return _to_unit(p).compose(_E2, _URING.zero)
@@ -451,7 +452,7 @@ def _wrap(lhs: str, name: str, groups: list[tuple[int, str]], width: int = 100) 
 
 
 def kernel_source() -> str:
-    """Body of ``sd.blake._frame_block``: the 121 raw entries in the planar frame.
+    """Body of ``sd.farfield.blake._frame_block``: the 121 raw entries in the planar frame.
 
     out[i, j] (rows U,Ω,E; columns F,T,S; strain in the integer basis √2 b₁, √6 b₂, √2 b₃,
     √2 b₄, √2 b₅; without the factor 1/8π) as Σ_f s^f p_f(e₀, e₁, t), s^f written ``sf``.

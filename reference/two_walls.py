@@ -19,7 +19,7 @@ available to the search tool in this session (the two-wall paper is dated 1923 i
 brief and "Faxén 1924" in Bhattacharya, Bławzdziewicz & Wajnryb, arXiv cond-mat/0508309),
 so the transcription of the higher-order coefficients (λ³ … λ⁵) is **unverified**.  The
 first-order coefficients are confirmed independently: they are the exact two-wall
-Stokeslet's reflected field at the source point (Oseen level), which ``sd.slab`` derives
+Stokeslet's reflected field at the source point (Oseen level), which ``sd.farfield.slab`` derives
 from scratch as 1.004121 (midplane) and 0.652625 (quarter plane); Faxén gives 1.004 and
 0.6526.  Superposing two single-wall (Lorentz 1907; Faxén) first-order terms instead gives
 2 × 9/16 = 1.125 and (9/16)(1 + 1/3) = 0.75.

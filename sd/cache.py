@@ -1,7 +1,8 @@
 """On-disk caches keyed by the source that computes them.
 
 Some tables are too slow to compute at every start (the two-sphere series coefficients of
-:mod:`sd.resistance_functions`, ~20 s; the sphere-plane table of :mod:`sd.sphere_plane`,
+:mod:`sd.nearfield.resistance_functions`, ~20 s; the sphere-plane table of
+:mod:`sd.nearfield.sphere_plane`,
 ~125 bispherical solves), so they are written once to ``.npz`` files.  A cache keyed by a
 hand-bumped version number hides an edit of the code behind it: with a warm cache, a mutated
 solver still passes every check that reads the table.  Hence the DEVELOPERS standard

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import sd
-from sd.solver import solve_configuration
+from sd.dynamics.solver import solve_configuration
 
 
 def test_negative_min_gap_is_refused() -> None:
@@ -108,7 +108,7 @@ def test_overlap_during_simulate_stops_with_the_run_so_far(tmp_path) -> None:
 
 def test_non_finite_velocities_stop_the_run(monkeypatch: pytest.MonkeyPatch) -> None:
     """A solve that returns NaN (simulated here) stops the run; no NaN reaches the output."""
-    import sd.integrate as integ
+    import sd.dynamics.integrate as integ
 
     calls = {"n": 0}
 
@@ -129,7 +129,7 @@ def test_non_finite_velocities_stop_the_run(monkeypatch: pytest.MonkeyPatch) -> 
 
 
 def test_linalg_failure_stops_the_run(monkeypatch: pytest.MonkeyPatch) -> None:
-    import sd.integrate as integ
+    import sd.dynamics.integrate as integ
 
     def singular(system, c, a, lubrication, t=0.0):
         raise np.linalg.LinAlgError("matrix is not positive definite")
@@ -175,7 +175,7 @@ def test_walls_at_rest_need_the_plane_model() -> None:
     assert np.all(np.isfinite(st.wall_force[:, 0])) and abs(st.wall_force[:, 0].sum()) > 0.1
     assert np.isfinite(st.sphere_velocity).all() and st.sphere_velocity[0, 0] > 0.0
     # the TOML path accepts the plane cell at rest, and says so in run.json's boundary
-    from sd.config import config_from_dict
+    from sd.runs.config import config_from_dict
 
     cfg = config_from_dict({"walls": {"gap": 10.0, "length": 16.0, "speed": 0.0,
                                       "model": "plane"}, "spheres": [{"center": [4.0, 3.0]}],
@@ -231,8 +231,8 @@ def test_cli_folder_or_missing_file_is_a_one_line_error(tmp_path, capsys, comman
 def _small_run(tmp_path) -> tuple:
     """A 50-step AB2 run of two spheres (checkpoints every 10), stopped after 25 steps:
     checkpoint.npz at step 25, checkpoint.prev.npz at step 20."""
-    from sd.config import config_from_dict
-    from sd.runs import run_simulation
+    from sd.runs.config import config_from_dict
+    from sd.runs.run import run_simulation
 
     d = {"spheres": [{"center": [-3.0, 0.6]}, {"center": [3.0, -0.6]}],
          "time": {"t_end": 0.5, "dt": 0.01, "method": "ab2", "save_every": 3},
@@ -251,8 +251,8 @@ def test_resume_falls_back_to_the_previous_checkpoint(tmp_path, damage: str) -> 
     finished run is bit-identical to an uninterrupted one.  A file that loads but whose
     arrays disagree, or that holds no run state, is unusable too; a missing newest file (a
     crash between the two renames) resumes from the previous one as well."""
-    from sd.integrate import CheckpointWarning, Trajectory
-    from sd.runs import run_simulation
+    from sd.dynamics.integrate import CheckpointWarning, Trajectory
+    from sd.runs.run import run_simulation
 
     cfg, folder = _small_run(tmp_path)
     ck = folder / "checkpoint.npz"
@@ -289,7 +289,7 @@ def test_no_usable_checkpoint_is_a_clear_error(tmp_path, capsys) -> None:
     one error naming both files and how to start over; one unusable: the CLI prints a
     ``sdfiber: warning:`` line and finishes the run.  ``Trajectory.load_npz`` of a
     truncated file is a ValueError (CheckpointError) naming it."""
-    from sd.integrate import CheckpointError, Trajectory
+    from sd.dynamics.integrate import CheckpointError, Trajectory
     from sdfiber_cli import main
 
     p = tmp_path / "c.toml"
@@ -319,13 +319,13 @@ def test_no_usable_checkpoint_is_a_clear_error(tmp_path, capsys) -> None:
 def test_sweep_resumes_from_the_previous_checkpoint(tmp_path) -> None:
     """Bug: a sweep run whose checkpoint was truncated failed (BadZipFile) and lost its
     progress; it now resumes from the previous one, and the result says so."""
-    from sd.runs import run_sweep, sweep_from_dict
+    from sd.runs.sweep import run_sweep, sweep_from_dict
 
     base = {"spheres": [{"center": [-3.0, 0.6]}, {"center": [3.0, -0.6]}],
             "time": {"t_end": 0.3, "dt": 0.01, "method": "euler"},
             "output": {"formats": ["npz"], "checkpoint_every": 5}}
     sweep = sweep_from_dict({"base": base, "folder": str(tmp_path / "sw")})
-    from sd.runs import run_simulation
+    from sd.runs.run import run_simulation
 
     run = sweep.runs[0]
     assert run_simulation(run.config(), progress=False, max_steps=12).status == "stopped"
@@ -344,11 +344,11 @@ def test_unreachable_scheduler_is_a_clear_error_within_the_timeout(tmp_path, cap
     import socket
     import time
 
-    import sd.runs
+    import sd.runs.run
     import sdfiber_cli
     from sdfiber_cli import main
 
-    assert sdfiber_cli.SCHEDULER_TIMEOUT == sd.runs.SCHEDULER_TIMEOUT == 5.0
+    assert sdfiber_cli.SCHEDULER_TIMEOUT == sd.runs.run.SCHEDULER_TIMEOUT == 5.0
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
@@ -382,7 +382,7 @@ def test_defaulted_flow_is_said_first_and_recorded(tmp_path, capsys) -> None:
     (System's default, rate 1) without a word.  The run's first printed line says so, and
     run.json records the boundary; a [box] without [flow] (at rest) is said likewise, and
     an explicit cell prints nothing extra."""
-    from sd.config import config_from_dict
+    from sd.runs.config import config_from_dict
     from sdfiber_cli import main
 
     p = tmp_path / "c.toml"

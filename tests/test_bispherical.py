@@ -443,7 +443,8 @@ def block_error(v: dict[str, float], w: dict[str, float]) -> dict[str, float]:
 
 
 def test_sd_resistance_scalars_against_bispherical():
-    """sd.resistance_functions.resistance_scalars (the solver path) vs the exact functions,
+    """sd.nearfield.resistance_functions.resistance_scalars (the solver path) vs the exact
+    functions,
     s = 2.0001 ... 4, tolerance 1e-5 relative to the 2x2 block (see block_error).
 
     Measured <= 2.3e-6 (Y^B_12 near contact, sd's 200-term truncation of the
@@ -452,7 +453,7 @@ def test_sd_resistance_scalars_against_bispherical():
     too, and X^C_12 is the smaller entry of the block).  A wrong near-contact constant or
     singular coefficient in sd (1e-4 or more) fails.
     """
-    from sd import resistance_functions as rf
+    from sd.nearfield import resistance_functions as rf
 
     vals = rf.resistance_scalars_array(S_GRID)
     worst = {k: 0.0 for k in NAMES}

@@ -1,9 +1,9 @@
-"""sd.blake (Rotne–Prager–Blake wall mobility) against references independent of its code.
+"""sd.farfield.blake (Rotne–Prager–Blake wall mobility) against references independent of its code.
 
 * reference/blake.py: Blake's image system differentiated symbolically (every block, every
   ordered pair, the upper wall by the signed height — no reflection, no rotation, no
   transposes), itself checked (a) exactly: no slip, Stokes, reciprocity of G; (b) against
-  sd.mobility's M∞ (its free part), which pins the Faxén sign conventions; (c) against a
+  sd.farfield.mobility's M∞ (its free part), which pins the Faxén sign conventions; (c) against a
   derivative-free route (Faxén laws as surface moments of G, quadrature).
 * Published single-sphere results: the RPB closed forms (Swan & Brady 2007), Faxén's
   parallel series, Brenner's (1961) exact normal mobility and Goldman, Cox & Brenner's (1967)
@@ -23,9 +23,9 @@ import numpy as np
 import pytest
 
 from reference import blake as rb
-from sd import blake as sb
-from sd.mobility import BASIS, grand_mobility, pair_block
-from sd.rigid import active_index
+from sd.bodies.rigid import active_index
+from sd.farfield import blake as sb
+from sd.farfield.mobility import BASIS, grand_mobility, pair_block
 
 ROOT = Path(__file__).resolve().parents[1]
 CSV = ROOT / "reference" / "data" / "sphere_wall_resistance_GCB1967.csv"
@@ -80,7 +80,7 @@ def test_blake_green_function_exact():
 
 
 def test_free_part_is_sd_mobility(rng):
-    """The Faxén algebra on J(r) alone gives sd.mobility's pair block.
+    """The Faxén algebra on J(r) alone gives sd.farfield.mobility's pair block.
 
     Pins the sign conventions (torque, stresslet, E rows) of the wall blocks.  Tolerance
     1e-13 relative: float evaluation of rational polynomials (round-off only).
@@ -114,8 +114,8 @@ def test_reference_vs_surface_quadrature(side):
 
 # ------------------------------------------------------------- sd kernel vs reference
 def test_generated_text_is_current():
-    """sd/blake.py carries reference.blake.kernel_source() verbatim (no hand edits)."""
-    src = (ROOT / "sd" / "blake.py").read_text()
+    """sd/farfield/blake.py carries reference.blake.kernel_source() verbatim (no hand edits)."""
+    src = (ROOT / "sd" / "farfield" / "blake.py").read_text()
     m = re.search(r"# BEGIN GENERATED \(python -m reference\.blake\)\n(.*?)    # END GENERATED",
                   src, re.S)
     assert m is not None

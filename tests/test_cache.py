@@ -1,7 +1,7 @@
 """The disk caches notice edits of the code that computes them (:mod:`sd.cache`).
 
 The mutation this guards against: with a warm cache keyed by a version number, an edit of
-``sd/sphere_plane.py`` passed the sphere-plane benchmark, because the table was read from
+``sd/nearfield/sphere_plane.py`` passed the sphere-plane benchmark, because the table was read from
 the old file.  Here the ``sd`` package is copied to a temporary folder, a numeric literal of
 the computing code is edited there for real, and fresh interpreters (``PYTHONPATH`` = the
 copy, one shared ``SDFIBER_CACHE_DIR``) show that the edited module recomputes.
@@ -23,8 +23,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import sd.resistance_functions as rf
-import sd.sphere_plane as sp
+import sd.nearfield.resistance_functions as rf
+import sd.nearfield.sphere_plane as sp
 from sd import cache
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -36,8 +36,8 @@ SP_EDIT = ("fx[0] / (6 * math.pi), ty[0]", "fx[0] / (6.01 * math.pi), ty[0]")
 _SCRIPT = """
 import json, sys
 import numpy as np
-import sd.resistance_functions as rf
-import sd.sphere_plane as sp
+import sd.nearfield.resistance_functions as rf
+import sd.nearfield.sphere_plane as sp
 
 sp._table_nodes = lambda: np.linspace(-3.0, 0.0, 5)   # small table, fast build
 def _recomputed(*args, **kwargs):
@@ -85,7 +85,8 @@ def runs(tmp_path_factory: pytest.TempPathFactory) -> dict:
         assert out.returncode == 0, out.stderr[-3000:]
         return json.loads(out.stdout.strip().splitlines()[-1])
 
-    rf_path, sp_path = src / "sd" / "resistance_functions.py", src / "sd" / "sphere_plane.py"
+    rf_path = src / "sd" / "nearfield" / "resistance_functions.py"
+    sp_path = src / "sd" / "nearfield" / "sphere_plane.py"
     rf_text = rf_path.read_text(encoding="utf-8")
     res = {"cold": run(), "warm": run("rf", "sp")}
     _edit(rf_path, *RF_EDIT)

@@ -1,4 +1,4 @@
-"""TOML run configs (sd.config): schema validation with named keys, examples, CLI errors."""
+"""TOML run configs (sd.runs.config): schema validation with named keys, examples, CLI errors."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 import sd
-from sd.config import apply_overrides, config_from_dict, load_config, tomllib
-from sd.runs import run_simulation
+from sd.runs.config import apply_overrides, config_from_dict, load_config, tomllib
+from sd.runs.run import run_simulation
 from sdfiber_cli import main
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
@@ -42,7 +42,7 @@ def test_examples_load_and_run_a_few_steps(name: str, tmp_path: Path) -> None:
 
 def test_sweep_example_is_valid() -> None:
     """The example sweep expands to its 2 x 2 x 2 grid and every run config validates."""
-    from sd.runs import load_sweep
+    from sd.runs.sweep import load_sweep
 
     sw = load_sweep(EXAMPLES / "sweep_phi.toml")
     assert len(sw.runs) == 8
@@ -72,7 +72,7 @@ def test_suspension_table_uses_the_seed() -> None:
          "time": {"t_end": 1.0, "dt": 0.5}}
     a, b = config_from_dict(d).build_system(), config_from_dict(d).build_system()
     assert np.array_equal(a.body_centers(), b.body_centers())
-    assert abs(sd.suspension.areal_fraction(a) - 0.1) <= 2 * math.pi / 800
+    assert abs(sd.bodies.suspension.areal_fraction(a) - 0.1) <= 2 * math.pi / 800
 
 
 @pytest.mark.parametrize(

@@ -1,10 +1,10 @@
-"""Tests of the Ewald-summed periodic far-field mobility (sd.ewald).
+"""Tests of the Ewald-summed periodic far-field mobility (sd.farfield.ewald).
 
-References used (independent of sd.ewald's own output):
-* sd.mobility's unbounded pair blocks (ξ → 0 and L → ∞ limits);
+References used (independent of sd.farfield.ewald's own output):
+* sd.farfield.mobility's unbounded pair blocks (ξ → 0 and L → ∞ limits);
 * Hasimoto (1959): one sphere per cubic cell, 6πU/F = 1 − 2.837297 a/L + (4π/3)(a/L)³;
 * the k = 0-omitted lattice sums of the degree-0 Fourier symbols of ΩT and tr ES (derived
-  in sd.ewald's docstring): 8πΩ/T = 1 − φ, (20π/3)⟨E/S⟩ = 1 − φ for a simple cubic array;
+  in sd.farfield.ewald's docstring): 8πΩ/T = 1 − φ, (20π/3)⟨E/S⟩ = 1 − φ for a simple cubic array;
 * direct numerical quadrature of the Fourier self-constants; sympy re-derivation of the
   screened real-space scalars.
 """
@@ -16,15 +16,15 @@ import math
 import numpy as np
 import pytest
 
-from sd.ewald import (
+from sd.bodies.rigid import component_index
+from sd.farfield.ewald import (
     EwaldOperator,
     ewald_mobility,
     real_space_block,
     real_space_coefficients,
     self_constants,
 )
-from sd.mobility import grand_mobility, pair_block
-from sd.rigid import component_index
+from sd.farfield.mobility import grand_mobility, pair_block
 
 HASIMOTO_C1 = 2.837297479  # Hasimoto (1959) simple-cubic constant (2.837297 in Beenakker 1986)
 
@@ -52,7 +52,7 @@ def _config(n: int, L: np.ndarray, seed: int, dmin: float = 2.05) -> np.ndarray:
 
 def test_unscreened_real_space_is_rp_pair_block():
     # ξ = 0 removes the screening (erfc → 1, Gaussian terms ∝ ξ → 0): the real-space block
-    # must be sd.mobility's pair block to round-off.
+    # must be sd.farfield.mobility's pair block to round-off.
     rng = np.random.default_rng(0)
     for _ in range(5):
         r = rng.normal(size=3) * 3.0
@@ -147,7 +147,7 @@ def test_rotational_and_strain_self_mobility_cubic(L):
     # 5 strain modes of (b_m k)·P·(b_m k)/k² is 1), have direction-independent traces, so
     # their real-space kernels are δ-functions (plus derivatives) away from the
     # angular-traceless r⁻³ parts; with k = 0 omitted the image sum of a δ is −1/V.  With
-    # cubic symmetry this gives exactly (all orders, RPY level; see sd.ewald docstring)
+    # cubic symmetry this gives exactly (all orders, RPY level; see sd.farfield.ewald docstring)
     #   8π Ω/T = 1 − φ,   (20π/3)·(1/5) tr E/S = 1 − φ,   φ = (4π/3)/L³.
     # Same accuracy argument as Hasimoto: tol = 1e-6.
     M = ewald_mobility(np.zeros((1, 3)), [L, L, L], tol=1e-6)
@@ -225,7 +225,7 @@ def test_dense_monolayer_positive_definite():
 def test_large_box_limit():
     # For separations r ≪ L the periodic correction is the regular part of the periodic
     # Stokeslet at 0 (Hasimoto): −2.837297/(6πL) on every UF block, plus O(r²/L³).  After
-    # subtracting it the difference to sd.mobility.grand_mobility must fall like L⁻³.
+    # subtracting it the difference to sd.farfield.mobility.grand_mobility must fall like L⁻³.
     x = _config(6, np.array([12.0, 12.0, 12.0]), seed=7)
     n = x.shape[0]
     M0 = grand_mobility(x)

@@ -5,7 +5,7 @@ dissipation vᵀRv of any rigid-particle motion is positive) that SD must keep
 for random non-overlapping configurations, unbounded and periodic.
 
 Symmetry here is information, not a check: ``spd_inverse`` mirrors one triangle and the
-pair blocks are mirrored in ``sd.lubrication``, so R = Rᵀ by construction.  Reciprocity
+pair blocks are mirrored in ``sd.nearfield.lubrication``, so R = Rᵀ by construction.  Reciprocity
 is checked where it can fail in tests/test_reciprocity.py (unmirrored pair blocks, LU
 inverse); positive definiteness, checked below, can fail.
 """
@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import sd
-from sd.solver import grand_resistance
+from sd.dynamics.solver import grand_resistance
 
 
 def _random_spheres(rng: np.random.Generator, n: int, L: float, gap: float) -> list[sd.Sphere]:

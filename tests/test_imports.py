@@ -80,5 +80,6 @@ def test_source_imports(package: str) -> None:
 def test_source_guard_catches_a_lazy_import(tmp_path: Path) -> None:
     """The source check sees an import inside a function (a mutation of a module)."""
     f = tmp_path / "m.py"
-    f.write_text("import math\n\ndef g():\n    from sd.mobility import BASIS\n    return BASIS\n")
+    f.write_text("import math\n\ndef g():\n    from sd.farfield.mobility import BASIS\n    return "
+    "BASIS\n")
     assert "sd" in _imported_roots(f)

@@ -24,13 +24,13 @@ import numpy as np
 import pytest
 
 import sd
-from sd.ewald import EwaldOperator, ewald_mobility
-from sd.lees_edwards import minimum_image, offset, pairs_within, unwrap, wrap
-from sd.lubrication import lubrication_pairs
-from sd.solver import solve_configuration
+from sd.boundaries.lees_edwards import minimum_image, offset, pairs_within, unwrap, wrap
+from sd.dynamics.solver import solve_configuration
+from sd.farfield.ewald import EwaldOperator, ewald_mobility
+from sd.nearfield.lubrication import lubrication_pairs
 
 REPO = Path(__file__).resolve().parents[1]
-#: last commit of sd/ewald.py before the Lees–Edwards offset was added
+#: last commit of sd/farfield/ewald.py before the Lees–Edwards offset was added
 PRE_LE_COMMIT = "4dd11ca"
 S_ISOLATED = 10.0 * math.pi / 3.0  # S_xy of a free sphere in unit shear: (20/3)π E_xy
 
@@ -84,7 +84,8 @@ def _supercell_mobility(x: np.ndarray, L: np.ndarray, q: int, tol: float) -> np.
 
 def _old_ewald(tmp_path: Path):
     try:
-        src = subprocess.run(["git", "-C", str(REPO), "show", f"{PRE_LE_COMMIT}:sd/ewald.py"],
+        src = subprocess.run(["git", "-C", str(REPO), "show",
+                              f"{PRE_LE_COMMIT}:sd/ewald.py"],
                              capture_output=True, text=True, check=True, timeout=30).stdout
     except (OSError, subprocess.SubprocessError):
         pytest.skip("git history with the pre-Lees-Edwards sd/ewald.py is not available")
@@ -276,7 +277,7 @@ def test_repulsion_across_the_sheared_boundary() -> None:
     # eq 7 between two spheres 0.02 apart through the boundary equals that of the same pair
     # translated into the cell (the law depends on the separation only); an orthorhombic
     # search would give no force at all
-    from sd.forces import Repulsion, repulsion_forces
+    from sd.dynamics.forces import Repulsion, repulsion_forces
 
     L = np.array([20.0, 20.0])
     s = 7.0
@@ -360,7 +361,8 @@ def test_disturbance_is_continuous_across_the_boundary() -> None:
 def test_single_sphere_stresslet_tends_to_the_isolated_value() -> None:
     # one free sphere per sheared cubic cell: S_xy/S∞ − 1 = c(s) φ + O(φ^{5/3}), φ = (4π/3)/L³,
     # the images' strain at the sphere (the cubic s = 0 lattice has c ≈ −0.85 for this mode;
-    # the ES self-mobility trace gives 1 − φ, sd.ewald).  Checked: |dev| < 1.2 φ at L = 40 for
+    # the ES self-mobility trace gives 1 − φ, sd.farfield.ewald).  Checked: |dev| < 1.2 φ at L = 40
+    # for
     # strains 0, 0.3 Lx, 0.5 Lx, and dev ∝ L⁻³ (dev(20)/dev(40) = 8 within 10 %).  The sphere
     # translates with u∞ (U − u∞ is odd under the lattice's inversion symmetry about the
     # sphere: zero to the Ewald tolerance, 1e-6 allowed); Ω − Ω∞ (even under inversion) is

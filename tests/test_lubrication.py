@@ -1,4 +1,5 @@
-"""Lubrication tensors (sd.lubrication): structure, far-field limit, mobility inversion."""
+"""Lubrication tensors (sd.nearfield.lubrication): structure, far-field limit, mobility
+inversion."""
 
 from __future__ import annotations
 
@@ -8,9 +9,9 @@ import numpy as np
 import pytest
 
 from reference.two_sphere import load_table
-from sd import lubrication as lub
-from sd import resistance_functions as rf
-from sd.mobility import grand_mobility
+from sd.farfield.mobility import grand_mobility
+from sd.nearfield import lubrication as lub
+from sd.nearfield import resistance_functions as rf
 
 
 def _unit(rng):
@@ -22,7 +23,7 @@ def test_pair_resistance_positive_definite(rng):
     """R2B is positive definite (dissipation > 0) at all separations.
 
     Its symmetry is information only: the upper blocks are mirrored from the lower ones
-    in sd.lubrication._assemble_pair; reciprocity is checked against an unmirrored
+    in sd.nearfield.lubrication._assemble_pair; reciprocity is checked against an unmirrored
     builder in tests/test_reciprocity.py."""
     for s in (2.0001, 2.01, 2.3, 3.5, 8.0):
         R = lub.pair_resistance(s * _unit(rng))
@@ -33,7 +34,7 @@ def test_pair_resistance_positive_definite(rng):
 
 
 def test_exact_pair_tends_to_inverted_rotne_prager(rng):
-    """At large s the exact pair resistance equals inv(M_inf) of sd.mobility (independent
+    """At large s the exact pair resistance equals inv(M_inf) of sd.farfield.mobility (independent
     derivation of the same tensors and signs) up to the far-field mobility's own error,
     O(s^-7) in the couplings (DBB 1987): < 3e-6 of the self terms at s = 20."""
     e = _unit(rng)
@@ -111,7 +112,7 @@ def test_far_table_interpolation():
 
 def test_correction_matches_direct_pair_sum(rng):
     """lubrication_correction == sum over pairs of [R2B - inv(M_inf pair)] scattered into
-    the N-sphere layout (direct dense evaluation with sd.mobility), for 4 spheres."""
+    the N-sphere layout (direct dense evaluation with sd.farfield.mobility), for 4 spheres."""
     x = np.array([[0.0, 0.0, 0.0], [2.1, 0.3, 0.0], [0.2, 2.4, 0.5], [9.0, 0.0, 0.0]])
     n = len(x)
     L = lub.lubrication_correction(x, cutoff=4.0)

@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from sd.mobility import BASIS, grand_mobility, pair_block, self_block, sym_to_vec
+from sd.farfield.mobility import BASIS, grand_mobility, pair_block, self_block, sym_to_vec
 from tests.conftest import random_configuration, reference_data_dir
 
 

@@ -1,4 +1,4 @@
-"""The paper's rigidity scheme (sd.penalty): input checks, the free-sphere path, the loads
+"""The paper's rigidity scheme (sd.dynamics.penalty): input checks, the free-sphere path, the loads
 as read from the paper, chain spacing/straightness, and how it compares with the exact
 rigid constraint as Δt → 0.
 
@@ -14,12 +14,12 @@ import numpy as np
 import pytest
 
 import sd
-from sd import config as sdconfig
-from sd import penalty
-from sd.config import config_from_dict
-from sd.integrate import Trajectory
-from sd.penalty import Lagged, PaperRigidity, PaperScheme
-from sd.runs import config_hash, run_simulation
+from sd.dynamics import penalty
+from sd.dynamics.integrate import Trajectory
+from sd.dynamics.penalty import Lagged, PaperRigidity, PaperScheme
+from sd.runs import config as sdconfig
+from sd.runs.config import config_from_dict
+from sd.runs.run import config_hash, run_simulation
 
 
 def _fiber(n: int, angle: float = math.pi / 2) -> sd.System:
@@ -76,7 +76,7 @@ def test_resume_refuses_the_other_scheme() -> None:
 
 def test_toml_keys() -> None:
     """time.rigidity and [rigidity] are validated on load; the schema's literal lists are
-    sd.penalty's; a config that leaves rigidity at its default hashes as before."""
+    sd.dynamics.penalty's; a config that leaves rigidity at its default hashes as before."""
     assert sdconfig._RIGIDITY == penalty.RIGIDITY
     assert sdconfig._TORQUES == penalty.TORQUES
     assert sdconfig._PAPER_METHODS == penalty.PAPER_METHODS
@@ -103,7 +103,7 @@ def test_toml_keys() -> None:
     assert paper.rigidity_scheme == PaperRigidity(torque="none", gap_floor=1e-2)
     assert config_hash(plain) == config_hash(explicit)
     assert config_hash(plain) != config_hash(paper)
-    # the hash of this config before the rigidity option existed (sd.runs of main)
+    # the hash of this config before the rigidity option existed (sd.runs.run of main)
     d = plain.to_dict()
     d.pop("output")
     d.pop("rigidity")
@@ -127,7 +127,7 @@ def test_free_spheres_with_the_constraint_loads_move_rigidly() -> None:
     constraint puts on each sphere (minus the hydrodynamic ones of the exact solve), must
     move the spheres as that rigid body and give the same stresslets.
 
-    Checks the free-sphere path (System copy, _solve_at with every sphere a body) against
+    Checks the free-sphere path (System copy, solve_at with every sphere a body) against
     the rigid solve.  Tolerance 1e-8: touching spheres sit at the lubrication floor 1e-6,
     so the resistance has entries ~1e6 and the two solves differ at ~ε_mach·1e6 ≈ 1e-10 of
     the solution (as in test_monolayer_equals_full_3d)."""
@@ -276,7 +276,7 @@ def test_resume_is_bit_identical(tmp_path: Path) -> None:
 
 
 def test_run_simulation_with_the_paper_scheme(tmp_path: Path) -> None:
-    """A TOML-style config with time.rigidity = "paper" runs to completion (sd.runs)."""
+    """A TOML-style config with time.rigidity = "paper" runs to completion (sd.runs.run)."""
     cfg = config_from_dict({
         "fibers": [{"n_spheres": 3, "center": [0.0, 0.0], "angle": 1.0}],
         "time": {"t_end": 0.5, "dt": 0.1, "method": "euler", "rigidity": "paper"},

@@ -35,7 +35,7 @@ def test_plane_api_and_bad_input() -> None:
 @pytest.mark.parametrize("h", [1.01, 1.5, 3.0])
 def test_single_sphere_exact(h: float) -> None:
     """Inside PLANE_INNER a lone sphere feels the exact plane: sd against the independent
-    bispherical solution. 1e-4: the table interpolation of sd.sphere_plane (≤ 1e-5
+    bispherical solution. 1e-4: the table interpolation of sd.nearfield.sphere_plane (≤ 1e-5
     measured) and the bispherical truncation, far below the 1 % of the issue; a wrong sign
     in the frame map, a missing double-counting subtraction or a wrong taper fails it by
     ≥ 1e-2 (the RPB far field alone is off by 0.7–98 % at these heights)."""
@@ -48,7 +48,8 @@ def test_single_sphere_exact(h: float) -> None:
 def test_force_free_body_puts_no_net_force_on_one_plane() -> None:
     """Momentum balance in the half space: the net force of a force-free body's disturbance
     on an infinite plane is zero (the far field decays too fast to carry momentum).
-    Checks sd.plane's single-plane rule Σ F_i and the solver's force balance: 1e-9 of the
+    Checks sd.boundaries.planes's single-plane rule Σ F_i and the solver's force balance: 1e-9 of
+    the
     sphere forces (round-off of the solve)."""
     st = sd.solve(sd.System(fibers=[sd.Fiber(4, (0.0, 4.5), 0.6)], walls=sd.PlaneWall(1.0)))
     assert np.all(np.abs(st.wall_force[0]) < 1e-8)
@@ -57,7 +58,7 @@ def test_force_free_body_puts_no_net_force_on_one_plane() -> None:
 
 def test_two_plane_viscosity_identity() -> None:
     """Between two planes the reciprocal theorem makes the wall-force η_r equal the bodies'
-    stresslet η_r for force- and torque-free bodies (sd.plane docstring): two different
+    stresslet η_r for force- and torque-free bodies (sd.boundaries.planes docstring): two different
     formulas (wall weights 1 − y/H, ±1/2H on F, T, S against S_i + sym(d F^h)); a sign
     error in either, or a missing fiber force dipole, breaks it. 1e-10: round-off."""
     w = sd.Walls(gap=30.0, speed=1.0, model="plane")
@@ -73,7 +74,8 @@ def test_two_plane_viscosity_identity() -> None:
 def test_mirror_symmetry_between_planes() -> None:
     """A sphere at y and its mirror at H − y (with the shear's point symmetry x → −x,
     y → H − y) move with opposite velocities relative to the walls: the upper plane's
-    mirror map in sd.blake and sd.plane against the lower's. 1e-9: round-off."""
+    mirror map in sd.farfield.blake and sd.boundaries.planes against the lower's. 1e-9:
+    round-off."""
     w = sd.Walls(gap=12.0, speed=1.0, model="plane")
     a = sd.solve(sd.System(spheres=[sd.Sphere((0.0, 2.5))], walls=w))
     b = sd.solve(sd.System(spheres=[sd.Sphere((0.0, 9.5))], walls=w))
@@ -98,7 +100,7 @@ def test_plane_resistance_spd_near_contact() -> None:
     """A resistance must be positive definite. Near contact the exact sphere–plane shear
     coupling grows like log(1/δ); with the far field's stresslet entry kept beside it R
     goes indefinite (measured: min eigenvalue −22 on these configurations), so this fails
-    unless sd.plane's strain entry keeps the free sphere's stresslet positive."""
+    unless sd.boundaries.planes's strain entry keeps the free sphere's stresslet positive."""
     from benchmarks.cases.plane import _random_config, plane_grand_resistance
 
     rng = np.random.default_rng(11)

@@ -1,7 +1,7 @@
 """Reciprocity (R = Rᵀ) checked with code that can fail.
 
-``sd.lubrication._assemble_pair`` writes only the lower blocks (F←U, T←U, T←W, S←U, S←W,
-S←E) and mirrors them onto the upper ones, and ``sd.linalg.spd_inverse`` mirrors the
+``sd.nearfield.lubrication._assemble_pair`` writes only the lower blocks (F←U, T←U, T←W, S←U, S←W,
+S←E) and mirrors them onto the upper ones, and ``sd.dynamics.linalg.spd_inverse`` mirrors the
 triangle LAPACK fills, so |R − Rᵀ| = 0 holds by construction there and checks nothing.
 This file checks reciprocity without mirroring:
 
@@ -12,7 +12,7 @@ This file checks reciprocity without mirroring:
   (JO 1984: Y^B, X^G, Y^G change sign, the others do not), i.e. a different route from
   sd's (which flips e for the second row of spheres);
 * the far-field mobility is inverted by LU (not Cholesky), and the mirrored columns of
-  ``sd.mobility.grand_mobility`` (U←T, U←S, Ω←S, written there as transposes of Ω←F, E←F,
+  ``sd.farfield.mobility.grand_mobility`` (U←T, U←S, Ω←S, written there as transposes of Ω←F, E←F,
   E←T) are compared with the singularity fields written out here.
 
 Round-off tolerances: entries are sums of at most ~30 products of O(1) numbers, so the
@@ -30,12 +30,12 @@ import scipy.linalg as sla
 import sd
 from benchmarks.cases.sd_core import unmirrored_resistance
 from reference.pair_tensors import BASIS, EPS, SWAP, independent_pair_matrix
-from sd import lubrication as lub
-from sd import resistance_functions as rf
-from sd.ewald import EwaldOperator, ewald_mobility
-from sd.linalg import spd_inverse
-from sd.mobility import grand_mobility
-from sd.solver import grand_resistance
+from sd.dynamics.linalg import spd_inverse
+from sd.dynamics.solver import grand_resistance
+from sd.farfield.ewald import EwaldOperator, ewald_mobility
+from sd.farfield.mobility import grand_mobility
+from sd.nearfield import lubrication as lub
+from sd.nearfield import resistance_functions as rf
 
 ROUND = 1e-13  # relative to max|entry|: a few ulps of ~30-term sums (see module docstring)
 
@@ -58,7 +58,7 @@ def _rel_asym(R: np.ndarray) -> float:
 
 
 def test_basis_is_the_conventions_basis() -> None:
-    np.testing.assert_array_equal(BASIS, sd.mobility.BASIS)
+    np.testing.assert_array_equal(BASIS, sd.farfield.mobility.BASIS)
 
 
 def test_independent_builder_is_reciprocal(rng: np.random.Generator) -> None:
@@ -70,7 +70,7 @@ def test_independent_builder_is_reciprocal(rng: np.random.Generator) -> None:
 
 
 def test_sd_pair_matrix_equals_independent_builder(rng: np.random.Generator) -> None:
-    """(ii) sd.lubrication.pair_resistance_from_scalars == the independent builder, with
+    """(ii) sd.nearfield.lubrication.pair_resistance_from_scalars == the independent builder, with
     random functions and directions (every block, the mirrored upper ones included)."""
     for _ in range(20):
         r = rng.uniform(2.0, 6.0) * _unit(rng)
@@ -175,7 +175,7 @@ def _singularity_columns(r: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndar
 
 
 def test_grand_mobility_mirrored_columns_against_singularity_fields(rng) -> None:
-    """sd.mobility builds M_αβ and M_βα separately (from r and −r), so its symmetry is a
+    """sd.farfield.mobility builds M_αβ and M_βα separately (from r and −r), so its symmetry is a
     real comparison for U←F, but inside each block U←T, U←S, Ω←S are written as
     (±) transposes of Ω←F, E←F, E←T.  Those columns are checked here against the
     fields written out above (a wrong g_x, g_y or h, or a wrong mirror sign, fails);
@@ -204,7 +204,7 @@ def test_grand_mobility_mirrored_columns_against_singularity_fields(rng) -> None
 def test_far_field_lu_inverse_symmetric_and_equal_to_cholesky(rng, periodic: bool) -> None:
     """M∞ (unbounded or Ewald) and its LU inverse are symmetric; spd_inverse (Cholesky,
     one triangle mirrored) equals the LU inverse — a wrong triangle or a lost row of the
-    mirror in sd.linalg fails.
+    mirror in sd.dynamics.linalg fails.
 
     The Ewald M is symmetric by construction (real-space blocks written twice, reciprocal
     part G Gᵀ): its symmetry is information.  What can fail there is the ξ-independence
@@ -254,7 +254,7 @@ def test_lubricated_resistance_without_mirroring(rng, periodic: bool) -> None:
                        monolayer=False)
     x = system.sphere_positions()
     n = len(x)
-    assert np.array_equal(sd.rigid.active_index(n, False), np.arange(11 * n))
+    assert np.array_equal(sd.bodies.rigid.active_index(n, False), np.arange(11 * n))
     bl = None if box is None else np.asarray(box.lengths, dtype=float)
     R_in = unmirrored_resistance(x, bl, system.lubrication_cutoff, system.lubrication_floor)
     assert _rel_asym(R_in) < 1e-11

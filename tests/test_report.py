@@ -44,9 +44,10 @@ def synthetic(tmp_path_factory: pytest.TempPathFactory) -> tuple[str, str, Path]
     (d / "mutations.json").write_text(json.dumps({
         "schema": "sdfiber.mutations/1", "commit": "abc1234", "created": "2026-01-01",
         "records": [
-            {"name": "blake_pair_s3_sign", "file": "sd/blake.py", "breaks": "Blake s³ sign",
+            {"name": "blake_pair_s3_sign", "file": "sd/farfield/blake.py", "breaks": "Blake s³ "
+            "sign",
              "outcome": "caught", "caught_by": "plane_spd", "failed_metrics": ["M sym"]},
-            {"name": "ts_scale", "file": "sd/sphere_plane.py", "breaks": "Ts × 1.003",
+            {"name": "ts_scale", "file": "sd/nearfield/sphere_plane.py", "breaks": "Ts × 1.003",
              "outcome": "escaped", "caught_by": None, "failed_metrics": []},
         ]}))
     with style.draft():

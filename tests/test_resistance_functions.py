@@ -1,4 +1,5 @@
-"""Two-sphere resistance functions (sd.resistance_functions) vs published tables and exact forms.
+"""Two-sphere resistance functions (sd.nearfield.resistance_functions) vs published tables and
+exact forms.
 
 References: shared tables two_sphere_resistance_equal_A.csv (Townsend 2023 near-contact forms
 for s <= 2.01; Wilson 2013 Lamb's-solution code for s >= 2.025) and _B.csv (JO 1984 series via
@@ -13,7 +14,7 @@ import numpy as np
 import pytest
 
 from reference.two_sphere import load_table
-from sd import resistance_functions as rf
+from sd.nearfield import resistance_functions as rf
 
 A = "two_sphere_resistance_equal_A.csv"
 B = "two_sphere_resistance_equal_B.csv"

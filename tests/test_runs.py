@@ -1,4 +1,4 @@
-"""Long runs (sd.runs, sd.integrate restart): bit-identical resume, outputs, sweeps."""
+"""Long runs (sd.runs.run, sd.dynamics.integrate restart): bit-identical resume, outputs, sweeps."""
 
 from __future__ import annotations
 
@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 
 import sd
-from sd.config import config_from_dict
-from sd.integrate import Trajectory
-from sd.runs import load_sweep, run_simulation, run_sweep, sweep_from_dict
+from sd.dynamics.integrate import Trajectory
+from sd.runs.config import config_from_dict
+from sd.runs.run import run_simulation
+from sd.runs.sweep import load_sweep, run_sweep, sweep_from_dict
 from sdfiber_cli import main
 
 FIELDS = ("t", "body_center", "body_angle", "body_omega")

@@ -129,7 +129,7 @@ def test_dense_routes_agree(lubrication: bool) -> None:
 
     Same tolerance reasoning as the monolayer test (floor-conditioned round-off).
     """
-    from sd.solver import solve_configuration
+    from sd.dynamics.solver import solve_configuration
 
     system = sd.System(
         fibers=[sd.Fiber(n_spheres=4, center=(0.0, 0.0), angle=0.3),

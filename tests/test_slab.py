@@ -1,4 +1,5 @@
-"""Two-wall (slab) residual against superposed Blake images: sd.slab vs independent checks."""
+"""Two-wall (slab) residual against superposed Blake images: sd.farfield.slab vs independent
+checks."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ import numpy as np
 import pytest
 
 from reference import two_walls
-from sd import slab
+from sd.farfield import slab
 
 SIX_PI = 6.0 * math.pi
 

@@ -1,4 +1,4 @@
-"""sd.sphere_plane (exact sphere-wall resistance) vs references independent of its code.
+"""sd.nearfield.sphere_plane (exact sphere-wall resistance) vs references independent of its code.
 
 The published table reference/data/sphere_wall_resistance_GCB1967.csv (GCB 1967 I and II;
 Brenner 1961), the method-of-reflections far fields, the lubrication asymptotes, and two
@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sd import sphere_plane as sp
+from sd.nearfield import sphere_plane as sp
 
 CSV = Path(__file__).resolve().parents[1] / "reference" / "data" / (
     "sphere_wall_resistance_GCB1967.csv"

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import sd
-from sd.suspension import areal_fraction, cell_area
+from sd.bodies.suspension import areal_fraction, cell_area
 
 WALLS = sd.Walls(gap=20.0, speed=1.0, length=40.0)
 

@@ -1,6 +1,6 @@
 """Tools of the suspension studies: time-series statistics and the particle-stress estimate.
 
-The viscosity error bars of the ``suspension_*`` cases come from :mod:`sd.timeseries`;
+The viscosity error bars of the ``suspension_*`` cases come from :mod:`sd.runs.timeseries`;
 here they are checked against series whose answer is known in closed form, and the
 stresslet estimate of η_r (``State.viscosity_stresslet``) is checked against the
 independent wall-force estimate for fibers and for bodies pushed by the repulsion.
@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 import sd
-from sd.timeseries import block_average, combine, mser_truncation
+from sd.runs.timeseries import block_average, combine, mser_truncation
 
 
 def ar1(n: int, rho: float, rng: np.random.Generator) -> np.ndarray:

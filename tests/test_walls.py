@@ -14,8 +14,9 @@ import numpy as np
 import pytest
 
 import sd
-from sd.solver import empty_cell_stress, far_field_mobility, lubrication_terms
-from sd.walls import WALL_CUTOFF, WALL_INNER, plane_resistance, taper
+from sd.boundaries.rows import empty_cell_stress
+from sd.boundaries.walls import WALL_CUTOFF, WALL_INNER, plane_resistance, taper
+from sd.dynamics.solver import far_field_mobility, lubrication_terms
 
 W = sd.Walls()  # the paper's cell: H = 40, U = 1, Lx = 80, touching wall spheres
 
@@ -66,13 +67,13 @@ def test_empty_cell_viscosity_is_one(t: float) -> None:
     """η_r of the empty cell through the general solver path = 1.
 
     Consistency, not physics: η_r is normalised by the particle-free stress computed by a
-    separate, dedicated solve (sd.solver._empty_cell); a bug in how the solver places the
+    separate, dedicated solve (sd.boundaries.rows._empty_cell); a bug in how the solver places the
     moving rows at time t, or in the wall-force extraction, makes it fail.  Round-off level
     (the dense solves of a 480-row SPD system, condition ~1e3): 1e-10.
     """
     st = sd.solve(sd.System(walls=W), lubrication=True) if t == 0.0 else None
     if st is None:
-        from sd.solver import solve_configuration
+        from sd.dynamics.solver import solve_configuration
 
         st = solve_configuration(sd.System(walls=W), np.zeros((0, 2)), np.zeros(0), True, t=t)
     assert abs(st.viscosity - 1.0) < 1e-10
@@ -117,10 +118,11 @@ def test_rows_move_at_the_wall_speed() -> None:
     """The rows slide past each other at 2U: the solver's cell at t and t + spacing/(2U) is
     the same configuration (shifted), so the wall forces agree.
 
-    Exact (geometry of sd.walls.Walls.wall_positions); a wrong row speed or direction fails.
+    Exact (geometry of sd.boundaries.walls.Walls.wall_positions); a wrong row speed or direction
+    fails.
     Tolerance 1e-10 relative (round-off of two independent dense solves).
     """
-    from sd.solver import solve_configuration
+    from sd.dynamics.solver import solve_configuration
 
     T = W.spacing / (2 * W.speed)
     f = [solve_configuration(sd.System(walls=W), np.zeros((0, 2)), np.zeros(0), True,
@@ -161,7 +163,7 @@ def test_lone_sphere_near_the_wall_is_the_plane_wall_result() -> None:
 
     The bumpy far field is removed for a lone sphere by construction of the correction, so
     this checks its plumbing — R_ss and u_bg from M∞, the Couette terms, the strain column,
-    the map of GCB's functions — and sd.sphere_plane against the published table.  Any
+    the map of GCB's functions — and sd.nearfield.sphere_plane against the published table.  Any
     sign or term wrong moves U/(γh) by O(1) %; tolerance 2e-3: the table's 4-5 digits,
     propagated through the 2 × 2 solve for (U, Ω).
     """
@@ -186,8 +188,8 @@ def test_grand_resistance_with_walls_is_spd(rng: np.random.Generator) -> None:
     """
     import scipy.linalg as sla
 
-    from sd.assembly import add_pair_blocks
-    from sd.solver import wall_background, wall_terms
+    from sd.boundaries.rows import wall_background, wall_terms
+    from sd.dynamics.assembly import add_pair_blocks
 
     for _ in range(2):
         ys = rng.uniform(1.001, 1.0 + WALL_CUTOFF, 6)
@@ -262,7 +264,7 @@ def test_dense_routes_agree_in_the_wall_cell(rng: np.random.Generator) -> None:
     prescribed rows eliminated) and inverse routes give the same velocities, wall forces
     and stresslets for spheres and a fiber near both walls.  Round-off of the near-contact
     entries (~1e6 at the gap floor of the fiber) sets 1e-9 relative."""
-    from sd.solver import solve_configuration
+    from sd.dynamics.solver import solve_configuration
 
     w = sd.Walls(length=24.0)
     pts = [np.array([3.0, 1.3]), np.array([15.0, 38.5])]

@@ -20,14 +20,15 @@ lever-arm scale gives 2e-3).
 numbers it checks (see :data:`FAR_BOUND`, :func:`bem_allowance`):
 
 * N = 2 (a rigid doublet): SD's pair correction *is* the exact two-sphere resistance
-  (``sd.resistance_functions``, ≤ 1e-5 at s ≥ 2.05) for every s below the lubrication cutoff
+  (``sd.nearfield.resistance_functions``, ≤ 1e-5 at s ≥ 2.05) for every s below the lubrication
+  cutoff
   4.5, so SD is exact and ε = 0 within the BEM allowance: twice the row's mesh error
   estimate plus the BEM's quadrature floor :data:`BEM_FLOOR` = 5e-5 (the floor is itself
   checked: "BEM Ω(0) vs exact doublet").  This is the check that catches a 0.3 % change of
   a two-sphere function: scaling one of the ten Y functions by 1.003 moves the doublet's
   Ω(0) at s = 2.05 by 1.0e-4 (YH11) … 3.2e-3 (YC11), against the allowance 6.2e-5
   (YA11 −1.9e-3, YA12 −9.5e-4, YB11 −2.2e-4, YB12 −3.2e-4, YC12 +3.1e-4, YG11 +1.0e-3,
-  YG12 +1.2e-3, YH12 −2.2e-3; measured with the tables of sd.resistance_functions scaled).
+  YG12 +1.2e-3, YH12 −2.2e-3; measured with the tables of sd.nearfield.resistance_functions scaled).
   The X and M functions do not move a free chain in the monolayer at all (axial forces
   give no torque; the stresslet of a free body does not feed back on its motion): those
   are left to the two-sphere cases.  A 0.3 % scale of the rigid constraint's lever arm

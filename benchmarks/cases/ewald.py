@@ -1,8 +1,8 @@
-"""Validation and timing cases of the Ewald-summed periodic far field (sd.ewald).
+"""Validation and timing cases of the Ewald-summed periodic far field (sd.farfield.ewald).
 
 * ``ewald_hasimoto`` (quick): one sphere per cubic cell of side L.  RPY level:
   6πU/F = 1 − 2.837297 a/L + (4π/3)(a/L)³ (Hasimoto 1959; exact at this level), and the
-  derived 8πΩ/T = 1 − φ, (20π/3)⟨E/S⟩ = 1 − φ (sd.ewald docstring).
+  derived 8πΩ/T = 1 − φ, (20π/3)⟨E/S⟩ = 1 − φ (sd.farfield.ewald docstring).
 * ``ewald_splitting`` (quick): the sum is independent of the splitting parameter ξ;
   max relative change of M over ξ for requested accuracies 1e-4, 1e-6, 1e-8, and the
   error against a 1e-12 reference as a function of ξ.
@@ -25,9 +25,9 @@ import numpy as np
 
 import sd
 from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
-from sd import resistance_functions as rf
-from sd.ewald import EwaldOperator, ewald_mobility
-from sd.lubrication import far_field_scalars, lubrication_correction
+from sd.farfield.ewald import EwaldOperator, ewald_mobility
+from sd.nearfield import resistance_functions as rf
+from sd.nearfield.lubrication import far_field_scalars, lubrication_correction
 
 #: the solver's default pair cut-off (centre distance), used by zick_homsy's full SD
 SD_CUTOFF = next(f.default for f in dataclasses.fields(sd.System)
@@ -77,7 +77,7 @@ def random_periodic(n: int, L: np.ndarray, seed: int, dmin: float = 2.05) -> np.
 @register(
     "ewald_hasimoto",
     suite="quick",
-    solver="sd.ewald (RPY/FTS Ewald sum, one sphere per cubic cell)",
+    solver="sd.farfield.ewald (RPY/FTS Ewald sum, one sphere per cubic cell)",
     reference="Hasimoto (1959): 6πU/F = 1 − 2.837297 a/L + (4π/3)(a/L)³; 8πΩ/T = 1 − φ",
     description="Simple cubic array: self mobilities of the periodic far field against "
     "the closed-form lattice sums.",
@@ -125,7 +125,7 @@ def ewald_hasimoto(ctx: RunContext) -> CaseResult:
 @register(
     "ewald_splitting",
     suite="quick",
-    solver="sd.ewald (FTS Ewald sum, 10 random spheres, orthorhombic cell)",
+    solver="sd.farfield.ewald (FTS Ewald sum, 10 random spheres, orthorhombic cell)",
     reference="ξ-independence of the exact lattice sum; reference sum at tol = 1e-12",
     description="Max relative change of the 11N×11N mobility over the splitting parameter ξ "
     "for requested accuracies 1e-4, 1e-6, 1e-8.",
@@ -252,7 +252,7 @@ def zick_homsy(ctx: RunContext) -> CaseResult:
             )
         )
         # an n×n×n supercell (n ≥ 3, cut-off < nL/2) so that the minimum-image pair list
-        # of sd.lubrication sees every image within the cut-off as a distinct pair; by
+        # of sd.nearfield.lubrication sees every image within the cut-off as a distinct pair; by
         # periodicity every sphere has the drag of the one-sphere cell
         nsc = max(3, math.floor(2 * SD_CUTOFF / L) + 1)
         g = np.arange(nsc) * L
@@ -309,7 +309,7 @@ def zick_homsy(ctx: RunContext) -> CaseResult:
     "performance_ewald",
     perf=True,
     suite="full",
-    solver="sd.ewald (cached EwaldOperator), numba on 2 cores + BLAS syrk",
+    solver="sd.farfield.ewald (cached EwaldOperator), numba on 2 cores + BLAS syrk",
     reference="issue-3 step-time targets: 0.1 s (N=100), 0.3 s (N=200), 5 s (N=1000)",
     description="Ewald build time against N at φ = 0.1 (11N and monolayer 6N sets) and "
     "build + dense Cholesky against the step-time targets.",

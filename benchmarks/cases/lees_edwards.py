@@ -1,4 +1,5 @@
-"""Validation of the Lees–Edwards (sheared-lattice) Ewald sums (sd.ewald, ``strain_offset``).
+"""Validation of the Lees–Edwards (sheared-lattice) Ewald sums (sd.farfield.ewald,
+``strain_offset``).
 
 * ``lees_edwards_supercell`` (quick): the three exact identities of the sheared lattice
   a1 = (Lx, 0, 0), a2 = (s, Ly, 0), a3 = (0, 0, Lz):
@@ -30,9 +31,9 @@ import numpy as np
 
 from benchmarks.cases.ewald import random_periodic
 from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
-from sd.ewald import EwaldOperator, ewald_mobility
+from sd.farfield.ewald import EwaldOperator, ewald_mobility
 
-#: last commit of sd/ewald.py before the Lees–Edwards offset was added
+#: last commit of sd/ewald.py (now sd/farfield/ewald.py) before the Lees–Edwards offset was added
 PRE_LE_COMMIT = "4dd11ca"
 REPO = Path(__file__).resolve().parents[2]
 
@@ -66,7 +67,8 @@ def supercell_mobility(x: np.ndarray, L: np.ndarray, q: int, tol: float) -> np.n
 def _pre_le_module():
     """sd/ewald.py as of PRE_LE_COMMIT, imported from a temporary file (None: no git)."""
     try:
-        src = subprocess.run(["git", "-C", str(REPO), "show", f"{PRE_LE_COMMIT}:sd/ewald.py"],
+        src = subprocess.run(["git", "-C", str(REPO), "show",
+                              f"{PRE_LE_COMMIT}:sd/ewald.py"],
                              capture_output=True, text=True, check=True, timeout=30).stdout
     except (OSError, subprocess.SubprocessError):
         return None
@@ -82,7 +84,8 @@ def _pre_le_module():
 @register(
     "lees_edwards_supercell",
     suite="quick",
-    solver="sd.ewald with strain_offset s (Ewald sums in the Lees–Edwards sheared lattice)",
+    solver="sd.farfield.ewald with strain_offset s (Ewald sums in the Lees–Edwards sheared "
+    "lattice)",
     reference="the orthorhombic Ewald sum: pre-LE code (s = 0), the same lattice (s = Lx), "
     "and the (Lx, qLy, Lz) supercell with copies at x + j a2 (s = Lx/q)",
     description="Sheared-lattice FTS mobility of random spheres against exact lattice "
@@ -175,7 +178,8 @@ def lees_edwards_supercell(ctx: RunContext) -> CaseResult:
         t_s1 = best_time(lambda op=op1: op.matrix(xc))
         data["timing_100"][label] = {"s0": t_s0, "s_nonzero": t_s1, "at_offset": t_new}
         metrics.append(Metric(f"100 spheres ({label}): matrix at s=0.37Lx / at s=0", t_s1 / t_s0,
-                              1.0, None, reason=f"informational: {t_s0:.3f} s vs {t_s1:.3f} s "
+                              1.0, None, timing=True,
+                              reason=f"informational: {t_s0:.3f} s vs {t_s1:.3f} s "
                               f"(+ {t_new:.3f} s to rebuild the lattice tables for a new s)"))
         ctx.progress(f"{label}: s=0 {t_s0:.3f} s, s≠0 {t_s1:.3f} s, new offset {t_new:.3f} s")
     metrics.append(_image_row_velocity())

@@ -23,8 +23,8 @@ import numpy as np
 
 import sd
 from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
-from sd.plane import PLANE_INNER
-from sd.solver import solve_configuration
+from sd.boundaries.planes import PLANE_INNER
+from sd.dynamics.solver import solve_configuration
 
 #: heights h/a of the single-sphere checks (the issue's range)
 HEIGHTS = (1.003, 1.01, 1.03, 1.1, 1.25, 1.5, 2.0, 3.0, 5.0, 7.5, 10.0)
@@ -63,13 +63,14 @@ def sd_sphere_plane(h: float, lubrication: bool = True) -> dict[str, float]:
 
 
 #: Tolerance of a lone sphere's motion for gaps δ ≤ PLANE_INNER, where sd applies the full
-#: exact sphere-plane resistance: its (U, Ω, e3) rows are then sd.sphere_plane's spline
-#: table, built to ≤ 1e-6 from a bispherical solver converged to 1e-8 (sd/sphere_plane.py);
+#: exact sphere-plane resistance: its (U, Ω, e3) rows are then sd.nearfield.sphere_plane's spline
+#: table, built to ≤ 1e-6 from a bispherical solver converged to 1e-8
+# (sd/nearfield/sphere_plane.py);
 #: 1e-4 leaves two orders for the solve's round-off and is thirty times tighter than the
 #: 0.3 % a wrong coefficient (Ts × 1.003) makes.
 NEAR_TOL = 1e-4
 NEAR_REASON = ("δ ≤ PLANE_INNER: the exact sphere-plane table acts fully, so this checks the "
-               "double-counting rule, the frame map and sd.sphere_plane against the "
+               "double-counting rule, the frame map and sd.nearfield.sphere_plane against the "
                "independent bispherical solution; 1e-4 = table accuracy 1e-6 plus two orders "
                "for round-off (NEAR_TOL)")
 #: Beyond PLANE_INNER the tapered correction fades and the Rotne-Prager-Blake far field
@@ -83,7 +84,7 @@ FAR_REASON = ("δ > PLANE_INNER: RPB far field with the tapered correction; its 
 @register(
     "plane_sphere_wall",
     suite="quick",
-    solver="sd.PlaneWall: RPB far field + exact sphere-plane near field (sd.plane)",
+    solver="sd.PlaneWall: RPB far field + exact sphere-plane near field (sd.boundaries.planes)",
     reference="exact bispherical solutions (Brenner 1961; Goldman, Cox & Brenner 1967), "
     "reference.bispherical",
     description="One sphere above a smooth plane: normal resistance, parallel mobility, free "
@@ -135,8 +136,8 @@ def sd_drag_between(H: float, y: float) -> float:
 def superposition_drag(H: float, y: float) -> float:
     """The drag factor of the far field with the two single-wall corrections superposed
     and no slab residual (information: what Swan & Brady 2010's superposition gives)."""
-    from sd.blake import blake_mobility
-    from sd.rigid import active_index
+    from sd.bodies.rigid import active_index
+    from sd.farfield.blake import blake_mobility
 
     M = blake_mobility(np.array([[0.0, y, 0.0]]), ((0.0, 1), (H, -1)),
                        components=active_index(1, True))
@@ -169,7 +170,7 @@ def plane_two_walls(ctx: RunContext) -> CaseResult:
                 reason="issue: within 1 % of Faxén's series (its truncation at (a/l)^5 is "
                 "< 0.1 % here); superposing two single walls alone misses the first-order "
                 "wall-wall reflection (2·9/16 vs 1.004 at the midplane: 3 % at H = 10), "
-                "restored by the slab residual (sd.slab); what is left is its O((a/H)^3) "
+                "restored by the slab residual (sd.farfield.slab); what is left is its O((a/H)^3) "
                 "Faxén terms"))
             metrics.append(Metric(
                 f"H={H:g} {where} drag, superposition only", rows[-1]["superposition"], ref,
@@ -205,10 +206,10 @@ def _random_config(rng: np.random.Generator, n_fib: int, n_sph: int, H: float | 
 
 def plane_grand_resistance(system: sd.System) -> np.ndarray:
     """The plane model's full grand resistance R = M_RPB⁻¹ + pairs + sphere-plane terms."""
-    from sd.assembly import add_pair_blocks, position_map
-    from sd.plane import plane_terms
-    from sd.rigid import active_index
-    from sd.solver import far_field_mobility, lubrication_terms
+    from sd.bodies.rigid import active_index
+    from sd.boundaries.planes import plane_terms
+    from sd.dynamics.assembly import add_pair_blocks, position_map
+    from sd.dynamics.solver import far_field_mobility, lubrication_terms
 
     x = system.sphere_positions()
     n = x.shape[0]
@@ -234,7 +235,7 @@ def plane_grand_resistance(system: sd.System) -> np.ndarray:
 )
 def plane_spd(ctx: RunContext) -> CaseResult:
     """Smallest eigenvalue of sym(M), sym(R) and the asymmetry over random configurations."""
-    from sd.solver import far_field_mobility
+    from sd.dynamics.solver import far_field_mobility
 
     rng = np.random.default_rng(7)
     n_cfg = 40 if ctx.suite == "full" else 12
@@ -251,7 +252,7 @@ def plane_spd(ctx: RunContext) -> CaseResult:
         lam_r.append(float(np.linalg.eigvalsh(0.5 * (R + R.T)).min()))
     metrics = [
         Metric("max |M − Mᵀ|/max|M|", max(asym_m), 0.0, 1e-12, absolute=True,
-               reason="every block built from its own formula (no mirroring in sd.blake): "
+               reason="every block built from its own formula (no mirroring in sd.farfield.blake): "
                "round-off only"),
         Metric("max |R − Rᵀ|/max|R|", max(asym_r), 0.0, 1e-10, absolute=True,
                reason="M⁻¹ (round-off amplified by cond(M)) plus symmetric corrections"),
@@ -315,7 +316,7 @@ BLAKE_TOL = 1e-10
 @register(
     "plane_blake_blocks",
     suite="quick",
-    solver="sd.blake.wall_correction (the RPB wall correction of the FTS mobility)",
+    solver="sd.farfield.blake.wall_correction (the RPB wall correction of the FTS mobility)",
     reference="reference.blake.wall_correction_reference: Blake's image system "
     "differentiated symbolically (sympy), Faxén operators applied exactly",
     description="Every self and pair block (UF … ES) of the wall correction on random "
@@ -325,7 +326,7 @@ def plane_blake_blocks(ctx: RunContext) -> CaseResult:
     """Max relative error per block type (self and pair apart), three configurations per
     side: a wrong sign or coefficient of any term of any block fails."""
     from reference import blake as rb
-    from sd import blake as sb
+    from sd.farfield import blake as sb
 
     rng = np.random.default_rng(16)
     worst: dict[str, float] = {}
@@ -527,7 +528,8 @@ def plane_cell_viscosity(ctx: RunContext) -> CaseResult:
 @register(
     "plane_slab_reciprocity",
     suite="quick",
-    solver="sd.slab.pair_residual (two-wall residual of the pair mobility, Hankel quadrature)",
+    solver="sd.farfield.slab.pair_residual (two-wall residual of the pair mobility, Hankel "
+    "quadrature)",
     reference="Lorentz reciprocity G_ij(x1, x2) = G_ji(x2, x1) of the slab Green's function "
     "and its covariance under rotations about the wall normal (theorems)",
     description="Pair residual between two planes at random positions: reciprocity and "
@@ -536,7 +538,7 @@ def plane_cell_viscosity(ctx: RunContext) -> CaseResult:
 def plane_slab_reciprocity(ctx: RunContext) -> CaseResult:
     """The symmetry of the assembled pair, which the grand matrix's own transpose cannot
     see (its (b, a) block is built as the (a, b) block's transpose)."""
-    from sd.slab import pair_residual
+    from sd.farfield.slab import pair_residual
 
     rng = np.random.default_rng(18)
     H = 6.0

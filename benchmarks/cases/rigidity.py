@@ -1,4 +1,4 @@
-"""The paper's rigidity scheme (sd.penalty) against the exact rigid-body constraint.
+"""The paper's rigidity scheme (sd.dynamics.penalty) against the exact rigid-body constraint.
 
 ``rigidity_scheme``: one fiber of a_r = 2 and 4 touching spheres, started upright in
 unbounded unit shear with lubrication.  The exact constraint's period and period-averaged
@@ -6,7 +6,7 @@ stresslet come time-integrator-free from Ω(θ) and S_xy(θ) at 48 angles (an un
 fiber's motion depends on θ only; 1/|Ω| and S_xy/|Ω| are smooth and π-periodic, so their
 trapezoidal means are spectrally accurate).  The paper's scheme (forward Euler, the
 paper's eq 8 integration) runs at three step sizes per reading of its restoring torque
-(:data:`sd.penalty.TORQUES`); measured: its period, ⟨S_xy⟩ over whole half-turns (the
+(:data:`sd.dynamics.penalty.TORQUES`); measured: its period, ⟨S_xy⟩ over whole half-turns (the
 dilute-suspension η_r − 1 is n⟨S_xy⟩/μγ̇, so its relative deviation is that of η_r − 1),
 the wall-clock cost of a step, and the dependence on the lubrication floor of the touching
 spheres.  The full suite adds "drag", the finest step, RK4, a_r = 8, the far field (no
@@ -22,8 +22,8 @@ import numpy as np
 import sd
 from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
 from reference import jeffery
-from sd.integrate import step_sizes
-from sd.penalty import PaperRigidity, PaperScheme
+from sd.dynamics.integrate import step_sizes
+from sd.dynamics.penalty import PaperRigidity, PaperScheme
 
 N_THETA = 48
 FLOORS = (1e-4, 1e-6, 1e-8, 1e-10)
@@ -106,7 +106,8 @@ def _step_costs(n: int) -> dict:
 @register(
     "rigidity_scheme",
     suite="standard",
-    solver="sd.penalty: the paper's rigidity scheme (free spheres + eq 7 forces + restoring "
+    solver="sd.dynamics.penalty: the paper's rigidity scheme (free spheres + eq 7 forces + "
+    "restoring "
     "torques + straight-line correction), Euler; vs sd's exact rigid constraint; unbounded "
     "shear, lubrication",
     reference="exact constraint (time-integrator-free, 48 angles); Jeffery (1922) eq 3 with "

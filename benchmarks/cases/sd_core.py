@@ -77,7 +77,7 @@ def monolayer_reduction(ctx: RunContext) -> CaseResult:
                    absolute=True),
             Metric("max rel. deviation of body Ω", worst_w, 0.0, 1e-8, reason=reason,
                    absolute=True),
-            Metric("speed-up 3D/monolayer (time ratio)", t3d / t2d, 1.0, None,
+            Metric("speed-up 3D/monolayer (time ratio)", t3d / t2d, 1.0, None, timing=True,
                    reason="informational: > 1 means the reduction is faster"),
         ],
         params={"trials": 3, "fibers": 6, "free_spheres": 12, "lubrication": True,
@@ -210,10 +210,10 @@ def performance(ctx: RunContext) -> CaseResult:
     p = float(np.polyfit(np.log(ns), np.log(times), 1)[0])
     pf = float(np.polyfit(np.log(ns), np.log(fiber_times), 1)[0])
     metrics.append(Metric("fibers of 4 vs free spheres, time ratio at largest N",
-                          fiber_times[-1] / times[-1], 1.0, None,
+                          fiber_times[-1] / times[-1], 1.0, None, timing=True,
                           reason="informational: fibers have 4× fewer body dof, so the solver "
                           "takes the Cholesky-and-solve route instead of the inverse"))
-    metrics.append(Metric("fitted exponent of step time vs N", p, 3.0, None,
+    metrics.append(Metric("fitted exponent of step time vs N", p, 3.0, None, timing=True,
                           reason="informational: dense Cholesky inverse is O(N³), pair "
                           "kernels O(N²)"))
     return CaseResult(
@@ -226,7 +226,8 @@ def performance(ctx: RunContext) -> CaseResult:
 
 # ---------------------------------------------------------------------------------------
 # resistance_spd: reciprocity without mirroring.  sd mirrors the pair blocks
-# (sd.lubrication._assemble_pair) and the Cholesky inverse (sd.linalg.spd_inverse), so
+# (sd.nearfield.lubrication._assemble_pair) and the Cholesky inverse
+# (sd.dynamics.linalg.spd_inverse), so
 # |R − Rᵀ| of sd's R is zero by construction.  The checked R is built here instead from a
 # general (LU) inverse of M∞ and pair blocks that write every block, the upper ones
 # (F←W, F←E, T←E) included, from its own Kim & Karrila / Jeffrey–Onishi formula
@@ -238,10 +239,10 @@ def unmirrored_resistance(x: np.ndarray, box: np.ndarray | None, cutoff: float,
     import scipy.linalg as sla
 
     from reference.pair_tensors import independent_pair_matrix
-    from sd import lubrication as lub
-    from sd import resistance_functions as rf
-    from sd.ewald import ewald_mobility
-    from sd.mobility import grand_mobility
+    from sd.farfield.ewald import ewald_mobility
+    from sd.farfield.mobility import grand_mobility
+    from sd.nearfield import lubrication as lub
+    from sd.nearfield import resistance_functions as rf
 
     n = len(x)
     M = grand_mobility(x) if box is None else ewald_mobility(x, box)
@@ -279,7 +280,7 @@ def unmirrored_resistance(x: np.ndarray, box: np.ndarray | None, cutoff: float,
 )
 def resistance_spd(ctx: RunContext) -> CaseResult:
     """Worst residuals and worst eigenvalue ratio over random configurations."""
-    from sd.solver import grand_resistance
+    from sd.dynamics.solver import grand_resistance
 
     rng = np.random.default_rng(99)
     L = 16.0
@@ -335,7 +336,7 @@ def resistance_spd(ctx: RunContext) -> CaseResult:
 @register(
     "repulsion_pair_forces",
     suite="quick",
-    solver="sd.forces.repulsion_forces (paper eq 7), with the pair virial",
+    solver="sd.dynamics.forces.repulsion_forces (paper eq 7), with the pair virial",
     reference="eq 7 written out by hand: F = F0 τ e^{−τε}/(1 − e^{−τε}) along the centre "
     "line, Newton's third law, the virial Σ r_αβ ⊗ F_αβ",
     description="Three spheres of different bodies at known gaps, and one near a plane: "
@@ -343,7 +344,7 @@ def resistance_spd(ctx: RunContext) -> CaseResult:
 )
 def repulsion_pair_forces(ctx: RunContext) -> CaseResult:
     """A triangle of spheres (gaps 0.01, 0.03, 0.03), two of them 0.05 above the plane."""
-    from sd.forces import Repulsion, repulsion_forces
+    from sd.dynamics.forces import Repulsion, repulsion_forces
 
     rep = Repulsion(F0=0.01, tau=100.0, walls=True)
     unit = 6.0 * math.pi  # 6πμa·U with U = 1
@@ -391,7 +392,7 @@ def repulsion_pair_forces(ctx: RunContext) -> CaseResult:
 @register(
     "mobility_pair_blocks",
     suite="quick",
-    solver="sd.mobility.pair_block (the far-field FTS pair mobility M∞, numba)",
+    solver="sd.farfield.mobility.pair_block (the far-field FTS pair mobility M∞, numba)",
     reference="reference.blake.free_pair_reference: the Oseen tensor with the Faxén "
     "operators applied symbolically (sympy), the free part of Blake's image system",
     description="Every block (UF … ES) of the unbounded pair mobility at random separations "
@@ -405,7 +406,7 @@ def mobility_pair_blocks(ctx: RunContext) -> CaseResult:
     """
     from benchmarks.cases.plane import block_type_errors
     from reference import blake as rb
-    from sd.mobility import pair_block
+    from sd.farfield.mobility import pair_block
 
     rng = np.random.default_rng(17)
     worst: dict[str, float] = {}

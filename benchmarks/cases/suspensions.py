@@ -7,7 +7,7 @@ sphere can step through a plane), sheared by the walls for a few tens of strain 
 From each run, the relative viscosity η_r(t) from the wall shear force (paper eq 9,
 ``State.viscosity``) and, beside it, from the particle stress (``State.viscosity_stresslet``).
 
-Statistics (:mod:`sd.timeseries`): the start-up transient is cut by the MSER-5 rule (the
+Statistics (:mod:`sd.runs.timeseries`): the start-up transient is cut by the MSER-5 rule (the
 cut that minimises the squared standard error estimate of what is left, searched over
 the first half of the run), the mean of the rest gets a block-averaged error bar
 (Flyvbjerg–Petersen blocking, level by Jonsson's test), and independent seeds, where
@@ -43,8 +43,8 @@ from scipy.integrate import trapezoid
 import sd
 from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
 from benchmarks.stats import MIN_INDEPENDENT, difference_check, error_bar_problem, z_score
-from sd.suspension import areal_fraction
-from sd.timeseries import block_average, combine, mser_truncation
+from sd.bodies.suspension import areal_fraction
+from sd.runs.timeseries import block_average, combine, mser_truncation
 
 #: the paper's repulsion (Fig 8: F0 = 0.01, τ = 100), also against the planes
 REPULSION = {"F0": 0.01, "tau": 100.0, "walls": True}
@@ -151,7 +151,7 @@ def integrate(system: sd.System, t_end: float, dt: float, chunk: float, window: 
 
 def _series(system: sd.System, pieces: list[sd.Trajectory]) -> dict[str, np.ndarray]:
     """The observables of the joined pieces at their saved times (duplicates dropped)."""
-    from sd.walls import WALL_CUTOFF
+    from sd.boundaries.walls import WALL_CUTOFF
 
     walls = system.walls
     rows: dict[str, list] = {k: [] for k in ("t", "eta", "eta_s", "net", "order", "near")}
@@ -186,7 +186,7 @@ def run_suspension(spec: dict[str, Any]) -> dict[str, Any]:
     ``spec``: cell (sd.Walls arguments), a_r, phi, seed, strain, optional band and
     ``average`` ("mser": cut the transient; "all": no cut, for runs that start steady).
     """
-    from sd.solver import empty_cell_stress
+    from sd.boundaries.rows import empty_cell_stress
 
     t0 = time.perf_counter()
     cell = spec["cell"]
@@ -1020,7 +1020,7 @@ def suspension_performance(ctx: RunContext) -> CaseResult:
     """Best of 3 (best of 1 above 600 spheres) per size; quick N ≤ 300, full to 1000.
 
     Each size is timed twice: with sd's BLAS threading (one thread below 2000 matrix rows,
-    the library's own above, :mod:`sd.linalg`) and with BLAS held to one thread
+    the library's own above, :mod:`sd.dynamics.linalg`) and with BLAS held to one thread
     (``SDFIBER_BLAS_THREADS=1``): on a loaded 2-core machine the threaded BLAS above the
     threshold was measured 10–15× slower, which the second column shows.
     """
@@ -1072,7 +1072,7 @@ def suspension_performance(ctx: RunContext) -> CaseResult:
         bound=True, unit="s", timing=True,
         reason="issue target on this 2-core machine, sd's default threading (an upper "
         f"bound; timings vary with the machine's load). With BLAS held to one thread: "
-        f"{t300_1:.3f} s (the cell's 2280 rows are above sd.linalg's 2000-row threshold)"))
+        f"{t300_1:.3f} s (the cell's 2280 rows are above sd.dynamics.linalg's 2000-row threshold)"))
     return CaseResult(metrics=metrics,
                       params={"phi": 0.3, "gap": 40.0, "sizes": list(sizes),
                               "repulsion": REPULSION,

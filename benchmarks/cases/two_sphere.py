@@ -1,7 +1,7 @@
 """Two-sphere hydrodynamics: exact resistance/mobility functions, doublet, free pair.
 
 * ``two_sphere_resistance``: the eleven functions (self and pair) of
-  :mod:`sd.resistance_functions` (the solver path) against both shared tables, s <= 4; a
+  :mod:`sd.nearfield.resistance_functions` (the solver path) against both shared tables, s <= 4; a
   table entry is set aside only on the word of :mod:`reference.bispherical` (A, B, C) or,
   for G, H, M, reported as unverified where the two tables disagree.
 * ``bispherical_two_sphere``: the ten A, B, C functions against the exact bispherical
@@ -22,7 +22,7 @@ import numpy as np
 
 from benchmarks.registry import CaseResult, Metric, RunContext, register
 from reference import two_sphere as ref
-from sd.lubrication import mobility_scalars
+from sd.nearfield.lubrication import mobility_scalars
 
 TOL = 1e-3
 FLOOR = 0.1
@@ -61,12 +61,12 @@ def classify_table_entries(tol: float = TOL, s_max: float = 4.0, agree: float = 
       count), else *unverified* (e.g. below s = 2.001, the first common row).
 
     Returns ``{"A": {...}, "B": {...}}``, each with ``s`` (array), ``table``, ``sd`` (the
-    solver path, :func:`sd.resistance_functions.resistance_scalars_array`), ``sd_err``
+    solver path, :func:`sd.nearfield.resistance_functions.resistance_scalars_array`), ``sd_err``
     (floored error of sd vs the table), ``evidence`` (ABC: table vs exact; GHM: A vs B at the
     common separation, NaN elsewhere) and ``status`` (per function, arrays of strings).
     """
     from reference import bispherical as bs
-    from sd import resistance_functions as rf
+    from sd.nearfield import resistance_functions as rf
 
     tabs = {k: ref.load_table(v) for k, v in TABLES.items()}
     out: dict = {}
@@ -121,7 +121,8 @@ def classify_table_entries(tol: float = TOL, s_max: float = 4.0, agree: float = 
 @register(
     "two_sphere_resistance",
     suite="quick",
-    solver="sd.resistance_functions.resistance_scalars_array (the solver path: JO 1984 / J 1992 "
+    solver="sd.nearfield.resistance_functions.resistance_scalars_array (the solver path: JO 1984 / "
+    "J 1992 "
     "series, singular-subtracted, 200 terms)",
     reference="tables A (Townsend 2023 near forms; Wilson 2013 Lamb code) and B (libstokes); "
     "entries set aside only by reference.bispherical (A, B, C) or by A-B disagreement (G, H, M)",
@@ -129,7 +130,7 @@ def classify_table_entries(tol: float = TOL, s_max: float = 4.0, agree: float = 
 )
 def two_sphere_resistance(ctx: RunContext) -> CaseResult:
     """Max floored-relative error of each function against each table, on the checked rows."""
-    from sd import resistance_functions as rf
+    from sd.nearfield import resistance_functions as rf
 
     cls = classify_table_entries()
     metrics: list[Metric] = []
@@ -187,7 +188,7 @@ def two_sphere_resistance(ctx: RunContext) -> CaseResult:
             reason="singular-subtracted and plain series are the same series",
         )
     )
-    from sd.lubrication import far_table_interpolation_error
+    from sd.nearfield.lubrication import far_table_interpolation_error
 
     metrics.append(
         Metric(
@@ -243,7 +244,7 @@ def _last_digit(txt: str) -> float:
 @register(
     "bispherical_two_sphere",
     suite="quick",
-    solver="sd.resistance_functions.resistance_scalars_array (the solver path)",
+    solver="sd.nearfield.resistance_functions.resistance_scalars_array (the solver path)",
     reference="reference.bispherical: exact Stokes solutions in bispherical coordinates "
     "(Stimson & Jeffery 1926, Jeffery 1915, O'Neill 1964 / GCB 1967 m = 1 problem)",
     description="sd's ten A/B/C two-sphere functions vs the exact solution, s = 2.0001-4; "
@@ -252,7 +253,7 @@ def _last_digit(txt: str) -> float:
 def bispherical_two_sphere(ctx: RunContext) -> CaseResult:
     """Block-relative error of sd vs the exact functions; sphere-plane tables; truncation."""
     from reference import bispherical as bs
-    from sd import resistance_functions as rf
+    from sd.nearfield import resistance_functions as rf
 
     names = bs.TWO_SPHERE_NAMES
     me = rf.resistance_scalars_array(BISPH_S)
@@ -402,13 +403,14 @@ def bispherical_two_sphere(ctx: RunContext) -> CaseResult:
 @register(
     "two_sphere_mobility",
     suite="quick",
-    solver="inverse of sd.lubrication.pair_resistance (22x22), projected on mobility functions",
+    solver="inverse of sd.nearfield.lubrication.pair_resistance (22x22), projected on mobility "
+    "functions",
     reference="Wilson (2013) Lamb's-solution mobility table; Jeffrey & Onishi 1984 Tables 9-20",
     description="two-sphere mobility functions (Batchelor 1976 A11, A12, B11, B12, ...)",
 )
 def two_sphere_mobility(ctx: RunContext) -> CaseResult:
     """Max error of each mobility function over 2.05 <= s <= 4, and the JO table entries."""
-    from sd import resistance_functions as rf
+    from sd.nearfield import resistance_functions as rf
 
     tab = ref.load_table("two_sphere_mobility_equal.csv")
     names = [n.lower() for n in rf.NAMES]

@@ -49,8 +49,8 @@ _ROWS_SLIP = ("the row walls slip (γ̇_cell = 0.909·2U/H at the default Lz, ap
 _NOMINAL = ("at the nominal 2U/H the row cell's slip (γ̇_cell/γ̇ = 0.909) lengthens every "
             "period by ~10 %: T/T_JHP = 1.096 far from the walls (a_r = 4)")
 _NOT_DEFINED = ("the lift and torque of one body on an infinite plane are not defined by "
-                "the multipoles (sd.plane: NaN); the paper's F_y is a property of its finite "
-                "periodic rows")
+                "the multipoles (sd.boundaries.planes: NaN); the paper's F_y is a property of its "
+                "finite periodic rows")
 
 # a_r = 4: the standard suite's runs (L/2l = 0.75 and mid-gap), recorded 2026-12-20
 _rec("near-deviation", "rows", (4,), "not reproduced", _ROWS_SLIP)

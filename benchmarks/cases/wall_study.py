@@ -44,10 +44,10 @@ def run_fiber(a_r: int, L2l: float, dt_gamma: float = 0.1, spacing: float = 2.0,
 
     ``model="plane"``: the same run between smooth no-slip planes (sd.Walls(model=
     "plane")): no slip, so the cell's shear rate is the nominal 2U/H; the wall lift and
-    torque are not defined for infinite planes (NaN, see sd.plane) and left out.
+    torque are not defined for infinite planes (NaN, see sd.boundaries.planes) and left out.
     """
     from benchmarks.cases.walls import profile_fit, unbounded_period
-    from sd.solver import empty_cell_torque
+    from sd.boundaries.rows import empty_cell_torque
 
     walls = sd.Walls(gap=GAP, spacing=spacing, model=model)
     plane = model == "plane"
@@ -325,7 +325,7 @@ def wall_models(ctx: RunContext) -> CaseResult:
     ctx.progress(f"{len(jobs)} runs on {workers} worker(s)")
     rows = run_many(jobs, workers)
     for r in rows:
-        if r["model"] == "plane":  # not defined on infinite planes (sd.plane)
+        if r["model"] == "plane":  # not defined on infinite planes (sd.boundaries.planes)
             for k in ("fy_max", "fy_angle", "fy_min", "fy_min_angle", "fy_at_0_90", "tz_max",
                       "tz_angle"):
                 r[k] = None

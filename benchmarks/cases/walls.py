@@ -24,8 +24,8 @@ from scipy.integrate import trapezoid
 import sd
 from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
 from reference import two_sphere
-from sd.solver import solve_configuration
-from sd.walls import DEFAULT_DEPTH, DEFAULT_FLUID_LAYER
+from sd.boundaries.walls import DEFAULT_DEPTH, DEFAULT_FLUID_LAYER
+from sd.dynamics.solver import solve_configuration
 
 
 def _probe(walls: sd.Walls, y: float, x: float | None = None) -> tuple[float, float]:
@@ -209,7 +209,8 @@ def gcb_free_sphere() -> dict[str, np.ndarray]:
 @register(
     "free_sphere_wall",
     suite="quick",
-    solver="sd wall cell with the exact sphere-plane correction (sd.walls, sd.sphere_plane)",
+    solver="sd wall cell with the exact sphere-plane correction (sd.boundaries.walls, "
+    "sd.nearfield.sphere_plane)",
     reference="Goldman, Cox & Brenner (1967) free sphere near a plane in shear (shared table)",
     description="Force- and torque-free sphere near the lower wall: U/(γh), Ω/γ against GCB.",
 )
@@ -231,8 +232,8 @@ def free_sphere_wall(ctx: RunContext) -> CaseResult:
     metrics = []
     reason_check = ("inside the inner cut-off the sphere feels the exact plane wall: checks "
                     "the double-counting plumbing (R_ss, u_bg, Couette terms) and "
-                    "sd.sphere_plane; 2e-3 = the table's 4-5 printed digits on U, Ω solved "
-                    "from 6 entries")
+                    "sd.nearfield.sphere_plane; 2e-3 = the table's 4-5 printed digits on U, "
+                    "Ω solved from 6 entries")
     for name, w in cells.items():
         g = w.shear_rate
         x0 = 0.5 * w.length + 0.5 * w.spacing
@@ -446,7 +447,7 @@ def dt_convergence_checks(Ts: list[float], dts: list[float], tag: str) -> list[M
 @register(
     "sphere_plane_functions",
     suite="quick",
-    solver="sd.sphere_plane.resistance (the solver's tabulated exact functions)",
+    solver="sd.nearfield.sphere_plane.resistance (the solver's tabulated exact functions)",
     reference="reference.bispherical.sphere_plane (independent exact solutions) and the "
     "Goldman-Cox-Brenner / Brenner table",
     description="Sphere-plane resistance functions Ft, Tt, Fr, Tr, Fs, Ts, Fn for gaps "
@@ -455,7 +456,7 @@ def dt_convergence_checks(Ts: list[float], dts: list[float], tag: str) -> list[M
 def sphere_plane_functions(ctx: RunContext) -> CaseResult:
     """Max relative deviation of each function from the bispherical reference."""
     from reference import bispherical
-    from sd import sphere_plane
+    from sd.nearfield import sphere_plane
 
     names = ("Ft", "Tt", "Fr", "Tr", "Fs", "Ts", "Fn")
     ref_key = {"Fn": "lambda"}

@@ -101,7 +101,8 @@ def rigidity_text(case: dict[str, Any]) -> str:
              (d[str(n)] for n in d["aspect_ratios"]) if "hold" in dn["paper"]]
     cost = d["step_cost"]
     return (
-        "**The paper's rigidity scheme (sd.penalty).** Every sphere moves freely, held by the "
+        "**The paper's rigidity scheme (sd.dynamics.penalty).** Every sphere moves freely, held by "
+        "the "
         "eq-7 forces (sign from the previous step's relative velocity), restoring torques and a "
         "straight-line re-placement from the first sphere after each step. With the paper's "
         "aim for the torques (spheres do not spin, the default \"hold\" reading) the torques "

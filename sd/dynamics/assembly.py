@@ -5,7 +5,10 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-__all__ = ["add_pair_blocks", "pair_locations", "position_map"]
+from sd.bodies.rigid import active_index
+
+__all__ = ["add_pair_blocks", "apply_pair_blocks", "pair_locations", "position_map",
+           "sphere_rows"]
 
 
 def position_map(size: int, idx: np.ndarray) -> np.ndarray:
@@ -19,7 +22,7 @@ def pair_locations(pairs: np.ndarray, n: int, where: np.ndarray) -> np.ndarray:
     """(npairs, 22) rows of each pair's local [F1,F2,T1,T2,S1,S2] entries (−1: dropped).
 
     ``where[k]`` is the row in the active matrix of full-layout index k (−1 if
-    not kept), see :func:`sd.mobility.grand_mobility`.
+    not kept), see :func:`sd.farfield.mobility.grand_mobility`.
     """
     a = pairs[:, 0:1]
     b = pairs[:, 1:2]
@@ -42,3 +45,22 @@ def add_pair_blocks(R: np.ndarray, loc: np.ndarray, blocks: np.ndarray) -> None:
                 gj = loc[k, j]
                 if gj >= 0:
                     R[gi, gj] += blocks[k, i, j]
+
+
+def apply_pair_blocks(loc: np.ndarray, blocks: np.ndarray, v: np.ndarray, size: int
+                      ) -> np.ndarray:
+    """L v for the pair blocks (loc, blocks) without assembling L (one product only)."""
+    keep = loc >= 0
+    vv = np.where(keep, v[np.maximum(loc, 0)], 0.0)
+    out = np.zeros(size)
+    np.add.at(out, loc[keep], np.einsum("kij,kj->ki", blocks, vv)[keep])
+    return out
+
+
+def sphere_rows(n: int, i: np.ndarray) -> np.ndarray:
+    """Active monolayer rows (U_x, U_y, Ω_z, e1, e2, e3) of spheres ``i`` among n, (..., 6)."""
+    where = position_map(11 * n, active_index(n, True))
+    i = np.asarray(i)
+    return np.stack([where[3 * i], where[3 * i + 1], where[3 * n + 3 * i + 2],
+                     where[6 * n + 5 * i], where[6 * n + 5 * i + 1],
+                     where[6 * n + 5 * i + 2]], axis=-1)

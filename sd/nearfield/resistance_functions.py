@@ -45,8 +45,7 @@ at s -> 2, to the JO near-contact form (g's plus the O(1) constant F0); its rema
 coefficients decay like k^-3, so K = ``N_TERMS`` terms leave a truncation error
 <~ 1e-6 even at contact.  For s >= ``S_SWITCH`` the plain series (which there converges
 like t^K < 1e-19) is used instead; the two agree to rounding at the switch (the "join
-error", see :func:`join_error`).  ``near_field_form`` gives the classical asymptotic form
-(singular terms + constant only), used for comparison.
+error", see :func:`join_error`).
 
 All evaluators are numba ``njit`` scalar kernels: :func:`resistance_scalars` (s) -> (22,)
 array in the order ``NAMES``; coefficient arrays are computed once (lazily) by the
@@ -73,12 +72,9 @@ __all__ = [
     "resistance_scalars",
     "resistance_scalars_array",
     "eval_scalars",
-    "near_field_form",
     "contact_constants",
-    "TOWNSEND_TERMS",
     "far_series",
     "join_error",
-    "xc_image_series",
 ]
 
 #: Order of the 22 functions (KK normalisation), as in the shared reference tables.
@@ -507,26 +503,12 @@ def far_series(s: np.ndarray | float, kmax: int = N_TERMS) -> np.ndarray:
     return (powers @ c.T) * _SIGN[None, :]
 
 
-#: Truncation of the sums for the contact constants used by Townsend (2023) to generate the
-#: near-contact rows of the shared table A (his code: 100 terms, M^Y 130/128, M^Z 150/199).
-TOWNSEND_TERMS = np.array([100] * 18 + [130, 128, 150, 199])
-
-
-def contact_constants(kmax: int = N_TERMS, n_sum: np.ndarray | None = None) -> np.ndarray:
-    """O(1) constants F0 of the near-contact forms (JO 3.17 etc.), from the series (22,).
-
-    ``n_sum`` (22,) optionally truncates the remainder sums at k <= n_sum (even functions)
-    or k < n_sum (odd), to reproduce a published truncation (:data:`TOWNSEND_TERMS`).
-    """
+def contact_constants(kmax: int = N_TERMS) -> np.ndarray:
+    """O(1) constants F0 of the near-contact forms (JO 3.17 etc.), from the series (22,)."""
     c, r, h = kernel_tables(kmax)
     out = np.empty(22)
     for f in range(22):
-        if n_sum is None:
-            rem = r[f].sum()
-        else:
-            kk = np.arange(r.shape[1])
-            lim = kk <= n_sum[f] if _PARITY[f] == 0 else kk < n_sum[f]
-            rem = r[f, lim].sum()
+        rem = r[f].sum()
         if _PARITY[f] == 0:
             # at t -> 1: E1 -> 1/xi - 1/4, E2 -> log(1/xi), E3 -> 1 - xi log(1/xi)
             const = c[f, 0] - 0.25 * h[f, 0] - h[f, 2]
@@ -535,24 +517,6 @@ def contact_constants(kmax: int = N_TERMS, n_sum: np.ndarray | None = None) -> n
             const = 0.25 * h[f, 0] + 2.0 * math.log(2.0) * h[f, 1] - 2.0 * h[f, 2]
         out[f] = _SIGN[f] * (const + rem)
     return out
-
-
-def near_field_form(s: np.ndarray | float, n_sum: np.ndarray | None = None) -> np.ndarray:
-    """Classical near-contact form g1/xi + g2 log(1/xi) + F0 + g3 xi log(1/xi): (n, 22).
-
-    ``n_sum``: truncation of the constants' sums (see :func:`contact_constants`).
-    """
-    s = np.atleast_1d(np.asarray(s, dtype=float))
-    xi = s - 2.0
-    f0 = contact_constants(n_sum=n_sum)
-    L = np.log(1.0 / xi)
-    g = _SINGULAR
-    return (
-        g[None, :, 0] / xi[:, None]
-        + g[None, :, 1] * L[:, None]
-        + f0[None, :]
-        + g[None, :, 2] * (xi * L)[:, None]
-    )
 
 
 def join_error(s_join: float = S_SWITCH) -> float:
@@ -564,25 +528,3 @@ def join_error(s_join: float = S_SWITCH) -> float:
     b = np.empty(22)
     _eval_uniform(s_join, c, r, h, b)
     return float(np.max(np.abs(a - b) / np.maximum(np.abs(a), 1e-3)))
-
-
-
-
-def xc_image_series(
-    s: float, tol: float = 1e-15, max_images: int = 2_000_000
-) -> tuple[float, float]:
-    """X^C_11, X^C_12 by direct summation of the exact rotlet image series (check of X^C)."""
-    u = 0.0
-    tau = 1.0
-    x11 = 1.0
-    x12 = 0.0
-    for k in range(1, max_images):
-        u = 1.0 / (s - u)
-        tau = -tau * u**3
-        if k % 2 == 0:
-            x11 += tau
-        else:
-            x12 += tau
-        if abs(tau) < tol:
-            break
-    return x11, x12

@@ -8,9 +8,9 @@ import math
 import numpy as np
 from scipy.interpolate import CubicHermiteSpline
 
-from sd.integrate import Trajectory
-from sd.solver import State
-from sd.stresslet import body_moment
+from sd.bodies.stresslet import body_moment
+from sd.dynamics.integrate import Trajectory
+from sd.dynamics.solver import State
 
 __all__ = ["rotation_period", "half_turn_times", "body_stresslet"]
 
@@ -55,10 +55,10 @@ def rotation_period(traj: Trajectory, fiber: int = 0) -> float:
 def body_stresslet(state: State, body: np.ndarray, centers: np.ndarray) -> np.ndarray:
     """Particle stresslet of each body (n_bodies, 3, 3) from a solve's sphere quantities.
 
-    :func:`sd.stresslet.body_moment` (Batchelor's stresslet over the spheres k of a body),
+    :func:`sd.bodies.stresslet.body_moment` (Batchelor's stresslet over the spheres k of a body),
     with S_k the sphere's stresslet about its own centre (``state.stresslet``) and F_k the
     hydrodynamic force on it (``state.sphere_force``).  In a rigid fiber the F_k are
-    balanced by the constraint forces; in the paper's scheme (:mod:`sd.penalty`) by the
+    balanced by the constraint forces; in the paper's scheme (:mod:`sd.dynamics.penalty`) by the
     inter-sphere forces, whose dipole so enters the fiber's stress.  ``body`` (N,) owner
     of each sphere (``System.body_of_sphere()``), ``centers`` (n_bodies, 2) the points the
     moments are taken about (any point gives the same S_b for a force-free body).

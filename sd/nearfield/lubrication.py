@@ -6,8 +6,9 @@ JFM 180:21): the grand resistance of N spheres is approximated by
     R = (M_inf)^-1 + sum_pairs (R2B - R2B_inf),
 
 where R2B is the exact resistance of an isolated pair (the two-sphere functions of
-:mod:`sd.resistance_functions`) and R2B_inf the inverse of the far-field (Rotne-Prager FTS)
-grand mobility of the same isolated pair, :func:`sd.mobility.grand_mobility`, so that
+:mod:`sd.nearfield.resistance_functions`) and R2B_inf the inverse of the far-field (Rotne-Prager
+FTS)
+grand mobility of the same isolated pair, :func:`sd.farfield.mobility.grand_mobility`, so that
 the two-body interactions already contained in (M_inf)^-1 are not counted twice.
 
 Layout (CONVENTIONS.md).  A pair matrix is 22 x 22 in the N = 2 project layout
@@ -34,7 +35,7 @@ b1..b5 (orthonormal, S:E = s.e) with p = e.b.e and q = b.e, the stresslet rows a
     M: X^M (3/2) p_m p_n + 2 Y^M (q_m.q_n - p_m p_n) + Z^M (d_mn - 2 q_m.q_n + p_m p_n / 2).
 
 The far-field pair resistance R2B_inf is tabulated once (22 scalar functions, KK
-normalisation, from inverting the 22 x 22 :func:`sd.mobility.grand_mobility` of a pair on
+normalisation, from inverting the 22 x 22 :func:`sd.farfield.mobility.grand_mobility` of a pair on
 e = x) on a grid uniform in u = log(s - 2) and interpolated by cubic splines inside the
 numba kernels (interpolation error < 1e-9, :func:`far_table_interpolation_error`).
 
@@ -52,13 +53,15 @@ import numpy as np
 from scipy.interpolate import CubicSpline
 from scipy.spatial import cKDTree
 
-from sd import resistance_functions as rf
-from sd.mobility import BASIS  # orthonormal b1..b5 (CONVENTIONS.md)
+from sd.farfield.mobility import BASIS  # orthonormal b1..b5 (CONVENTIONS.md)
+from sd.nearfield import resistance_functions as rf
 
 _S2 = math.sqrt(2.0)
 _S6 = math.sqrt(6.0)
 
 __all__ = [
+    "DEFAULT_CUTOFF",
+    "DEFAULT_FLOOR",
     "PREFACTORS",
     "pair_resistance",
     "pair_resistance_from_scalars",
@@ -71,6 +74,13 @@ __all__ = [
     "mixed_mobility",
     "mobility_scalars",
 ]
+
+#: Default centre-distance cut-off of the pair corrections (units of a), also
+#: ``System.lubrication_cutoff``'s: not 4a, where the second neighbours of a touching chain
+#: sit (round-off would keep some of those pairs and drop others; see :class:`sd.System`).
+DEFAULT_CUTOFF = 4.5
+#: Default floor on the surface gap at which the pair functions are evaluated (units of a).
+DEFAULT_FLOOR = 1e-6
 
 #: Dimensional prefactors of the A, B, C, G, H, M families (a = mu = 1).
 PREFACTORS = (6 * math.pi, 4 * math.pi, 8 * math.pi, 4 * math.pi, 8 * math.pi, 20 * math.pi / 3)
@@ -277,8 +287,9 @@ def _sym_coords(t: np.ndarray) -> np.ndarray:
 
 
 def _pair_mobility(s: float) -> np.ndarray:
-    """22 x 22 far-field grand mobility of two spheres at x1 = 0, x2 = s e_x (sd.mobility)."""
-    from sd.mobility import grand_mobility
+    """22 x 22 far-field grand mobility of two spheres at x1 = 0, x2 = s e_x
+    (sd.farfield.mobility)."""
+    from sd.farfield.mobility import grand_mobility
 
     return grand_mobility(np.array([[0.0, 0.0, 0.0], [s, 0.0, 0.0]]))
 
@@ -290,7 +301,7 @@ def far_field_scalars(s: float) -> np.ndarray:
 
 def far_pair_resistance(r_vec: np.ndarray) -> np.ndarray:
     """R2B_inf (22, 22) of an isolated pair, by direct inversion of its far-field mobility."""
-    from sd.mobility import grand_mobility
+    from sd.farfield.mobility import grand_mobility
 
     r = np.asarray(r_vec, dtype=float)
     return np.linalg.inv(grand_mobility(np.array([np.zeros(3), r])))
@@ -420,10 +431,10 @@ def _find_pairs(
     ``nearest_image_only``: allow a cut-off of half a box length or more, taking each
     pair once at its nearest image (further images and a sphere's own images are left to
     the far field) instead of refusing the cell.  ``shear``: the Lees–Edwards offset s of
-    a sheared cell (the image row above is displaced by s in x; :mod:`sd.lees_edwards`).
+    a sheared cell (the image row above is displaced by s in x; :mod:`sd.boundaries.lees_edwards`).
     """
     if box is not None and shear != 0.0:
-        from sd.lees_edwards import pairs_within
+        from sd.boundaries.lees_edwards import pairs_within
 
         L = np.asarray(box, dtype=float)
         if np.any(cutoff >= 0.5 * L):
@@ -449,8 +460,8 @@ def _find_pairs(
 
 def lubrication_pairs(
     positions: np.ndarray,
-    cutoff: float = 4.0,
-    min_gap: float = 1e-6,
+    cutoff: float = DEFAULT_CUTOFF,
+    min_gap: float = DEFAULT_FLOOR,
     box: np.ndarray | None = None,
     exclude_same_body: np.ndarray | None = None,
     nearest_image_only: bool = False,
@@ -488,8 +499,8 @@ def lubrication_pairs(
 
 def lubrication_correction(
     positions: np.ndarray,
-    cutoff: float = 4.0,
-    min_gap: float = 1e-6,
+    cutoff: float = DEFAULT_CUTOFF,
+    min_gap: float = DEFAULT_FLOOR,
     box: np.ndarray | None = None,
     exclude_same_body: np.ndarray | None = None,
     sparse: bool = False,
@@ -498,7 +509,8 @@ def lubrication_correction(
     """Sum over pairs of (R2B - R2B_inf), as a dense (11N, 11N) array (or scipy CSR).
 
     positions (N, 3); ``cutoff`` centre distance beyond which pairs are skipped (default
-    4a); ``min_gap`` near-contact floor on the gap s - 2 (default 1e-6); ``box`` optional
+    :data:`DEFAULT_CUTOFF`, System's); ``min_gap`` near-contact floor on the gap s - 2
+    (default :data:`DEFAULT_FLOOR`); ``box`` optional
     periodic cell lengths (3,) (minimum-image pairs, cutoff < L/2); ``exclude_same_body``
     optional body labels (pairs of one rigid body skipped); ``shear`` the Lees–Edwards
     offset of a sheared box.  Layout CONVENTIONS.md.

@@ -14,12 +14,17 @@ Every configuration object is validated on construction; bad input raises a
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from sd.forces import Repulsion, body_loads, repulsion_forces
-from sd.walls import PlaneWall, Walls
+from sd.boundaries.walls import PlaneWall, Walls
+from sd.dynamics.forces import Repulsion, body_loads, repulsion_forces
+from sd.nearfield.lubrication import DEFAULT_CUTOFF, DEFAULT_FLOOR
+
+if TYPE_CHECKING:
+    from sd.boundaries.base import Boundary
 
 __all__ = ["Fiber", "Sphere", "SimpleShear", "Box", "System", "OverlapError"]
 
@@ -139,7 +144,7 @@ class Box:
 
     Without flow the cell is orthorhombic.  In simple shear (``System(box=..., flow=
     SimpleShear(rate))``) it is a Lees–Edwards cell: at time t the image row above is
-    displaced by s(t) = (rate·t·ly) mod lx in x (:mod:`sd.lees_edwards`).
+    displaced by s(t) = (rate·t·ly) mod lx in x (:mod:`sd.boundaries.lees_edwards`).
     """
 
     lx: float
@@ -217,7 +222,7 @@ class System:
     benchmark case).  The default cut-off is not 4a because second neighbours of a
     touching chain sit at exactly 4a: round-off would keep some of those pairs and
     drop others, breaking the fiber's fore–aft symmetry.  ``ewald_tolerance`` is the
-    relative accuracy of the Ewald sums in a periodic cell (:mod:`sd.ewald`).
+    relative accuracy of the Ewald sums in a periodic cell (:mod:`sd.farfield.ewald`).
 
     ``repulsion``: the paper's inter-particle force (eq 7, :class:`sd.Repulsion`),
     added to the body loads at every configuration.
@@ -237,8 +242,8 @@ class System:
     walls: Walls | None = None
     monolayer: bool = True
     min_gap: float = 0.0
-    lubrication_cutoff: float = 4.5
-    lubrication_floor: float = 1e-6
+    lubrication_cutoff: float = DEFAULT_CUTOFF
+    lubrication_floor: float = DEFAULT_FLOOR
     ewald_tolerance: float = 1e-6
     repulsion: Repulsion | None = None
 
@@ -303,69 +308,21 @@ class System:
         if not 0.0 < tol <= 1e-2:
             raise ValueError(f"System.ewald_tolerance must be in (0, 1e-2], got {tol!r}")
         setf(self, "ewald_tolerance", tol)
-        if self.box is not None:
-            self._check_box()
-        if self.walls is not None:
-            self._check_walls()
+        # the one boundary model these fields describe (sd.boundaries): it checks the bodies
+        # fit its cell, and answers the solver's questions about the walls, box or shear
+        from sd.boundaries import resolve
+
+        setf(self, "_boundary", resolve(self))
+        fibers, spheres = self._boundary.validate(self.fibers, self.spheres, self)
+        setf(self, "fibers", fibers)
+        setf(self, "spheres", spheres)
         self.check_overlaps(self.body_centers(), self.body_angles())
 
-    def _check_box(self) -> None:
-        """Bodies fit the periodic cell; the cut-off sees one image; centres wrapped."""
-        L = self.box.lengths
-        for i, f in enumerate(self.fibers):
-            length = f.length
-            if length > min(L[0], L[1]):
-                raise ValueError(
-                    f"System.fibers[{i}]: a fiber of length {length:g} does not fit the periodic "
-                    f"box (lx, ly) = ({L[0]:g}, {L[1]:g}): it would overlap its own image "
-                    "when it turns; use a box with lx, ly >= the fiber length"
-                )
-        if self.lubrication_cutoff >= 0.5 * L.min():
-            raise ValueError(
-                f"System.lubrication_cutoff = {self.lubrication_cutoff:g} must be < half the "
-                f"smallest box length ({0.5 * L.min():g}): pairs would need more than the "
-                "nearest image; enlarge the box or lower the cut-off"
-            )
-        Lxy = L[:2]
-        fibers = tuple(
-            replace(f, center=tuple(np.mod(f.center, Lxy).tolist())) for f in self.fibers
-        )
-        spheres = tuple(
-            replace(s, center=tuple(np.mod(s.center, Lxy).tolist())) for s in self.spheres
-        )
-        object.__setattr__(self, "fibers", fibers)
-        object.__setattr__(self, "spheres", spheres)
-
-    def _check_walls(self) -> None:
-        """Bodies fit the wall cell: inside the gap, shorter than Lx."""
-        w = self.walls
-        if isinstance(w, PlaneWall):
-            for i, b in enumerate(list(self.fibers) + list(self.spheres)):
-                if not b.center[1] > 0.0:
-                    raise ValueError(f"body {i} has its centroid at y = {b.center[1]:g}, below "
-                                     "the wall plane y = 0 (PlaneWall: fluid at y > 0)")
-            return
-        for i, f in enumerate(self.fibers):
-            length = f.length
-            if length > w.length:
-                raise ValueError(
-                    f"System.fibers[{i}]: a fiber of length {length:g} is longer than the cell "
-                    f"(Walls.length = {w.length:g}); it would overlap its own periodic image"
-                )
-            if length > w.gap:
-                import warnings
-
-                warnings.warn(
-                    f"System.fibers[{i}] (length {length:g}) cannot turn in the gap "
-                    f"H = {w.gap:g}: it will stop against a wall",
-                    stacklevel=3,
-                )
-        for i, b in enumerate(list(self.fibers) + list(self.spheres)):
-            if not 0.0 < b.center[1] < w.gap:
-                raise ValueError(
-                    f"body {i} has its centroid at y = {b.center[1]:g}, outside the gap "
-                    f"0 < y < {w.gap:g} (Walls.gap)"
-                )
+    @property
+    def boundary(self) -> Boundary:
+        """The boundary model of this system (:mod:`sd.boundaries`): unbounded fluid, a
+        periodic box, a Lees–Edwards cell, the paper's row cell or smooth planes."""
+        return self._boundary
 
     @property
     def lees_edwards(self) -> bool:
@@ -375,34 +332,26 @@ class System:
     def strain_offset(self, t: float = 0.0) -> float:
         """Lees–Edwards offset s(t) = (γ̇ t Ly) mod Lx ∈ [0, Lx) of the image row above at
         time ``t`` (finite); 0 without a sheared box (orthorhombic cell, walls, unbounded)."""
-        tt = _finite("t", t)
-        if not self.lees_edwards:
-            return 0.0
-        from sd.lees_edwards import offset
-
-        return offset(self.flow.rate, tt, self.box.lx, self.box.ly)
+        return self._boundary.strain_offset(_finite("t", t))
 
     def wrap_centers(self, centers: np.ndarray, t: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
         """Body centres (n_b, 2) moved into the cell [0, Lx) × [0, Ly) at time ``t``.
 
         In a Lees–Edwards cell a centre leaving through y = Ly re-enters at (x − s, y − Ly)
-        (:func:`sd.lees_edwards.wrap`).  Returns (wrapped centres, n2): n2 (n_b,) the rows
+        (:func:`sd.boundaries.lees_edwards.wrap`).  Returns (wrapped centres, n2): n2 (n_b,) the
+        rows
         each centre was moved down (0 for all without a box)."""
         c = np.asarray(centers, dtype=float)
         if self.box is None:
             return c.copy(), np.zeros(c.shape[0], dtype=np.int64)
-        from sd.lees_edwards import wrap
+        from sd.boundaries.lees_edwards import wrap
 
         return wrap(c[:, :2], self.box.lengths[:2], self.strain_offset(t))
 
     @property
     def cell(self) -> np.ndarray | None:
         """The periodic cell (Lx, Ly, Lz) of the Ewald sums: the box, the walls' cell, or None."""
-        if self.box is not None:
-            return self.box.lengths
-        if self.walls is not None:
-            return self.walls.cell  # None for smooth planes (unbounded along the walls)
-        return None
+        return self._boundary.cell
 
     # -- bodies ---------------------------------------------------------------
     @property
@@ -447,18 +396,13 @@ class System:
         by 6πηaU): U_ref is the wall speed U in the wall cell, γ̇a in unbounded shear and
         above a single plane, and 1 (6πμa² per time unit) with no flow (a periodic box, or
         walls / a plane at rest: a repulsion must not vanish with the shear)."""
-        if isinstance(self.walls, PlaneWall):
-            u_ref = self.walls.shear_rate
-        elif self.walls is not None:
-            u_ref = self.walls.speed
-        else:
-            u_ref = self.flow.rate
+        u_ref = self._boundary.reference_speed
         return 6.0 * math.pi * (u_ref if u_ref > 0 else 1.0)
 
     def loads(self, centers: np.ndarray, angles: np.ndarray, t: float = 0.0,
               sphere_forces: np.ndarray | None = None) -> np.ndarray:
         """External (Fx, Fy, Tz) on each body at this configuration (n_bodies, 3): the
-        given forces/torques plus the inter-particle repulsion (:mod:`sd.forces`); ``t``
+        given forces/torques plus the inter-particle repulsion (:mod:`sd.dynamics.forces`); ``t``
         places the Lees–Edwards images of a sheared box.
 
         ``sphere_forces``: the repulsion on each sphere if already computed
@@ -479,18 +423,18 @@ class System:
         """The repulsion (paper eq 7) on each sphere (n_spheres, 2); zeros without one.
 
         Per sphere (not summed into bodies) because the particle stress needs where on a
-        body each force acts (its moment about the centroid, :mod:`sd.solver`);
+        body each force acts (its moment about the centroid, :mod:`sd.dynamics.solver`);
         ``virial=True`` also returns the pair virial Σ r_αβ ⊗ F_αβ (2, 2)
-        (:func:`sd.forces.repulsion_forces`).
+        (:func:`sd.dynamics.forces.repulsion_forces`).
         """
         if self.repulsion is None or self.n_bodies == 0:
             zero = np.zeros((self.n_spheres, 2))
             return (zero, np.zeros((2, 2))) if virial else zero
         x = self.sphere_positions(centers, angles)
         body = self.body_of_sphere()
-        planes = None if self.walls is None else tuple(self.walls.plane_y())
         cell = None if self.cell is None else self.cell[:2]
-        return repulsion_forces(x, body, self.repulsion, self.force_unit, cell, planes,
+        return repulsion_forces(x, body, self.repulsion, self.force_unit, cell,
+                                self._boundary.repulsion_planes(),
                                 shear=self.strain_offset(t), virial=virial)
 
     def sphere_positions(
@@ -521,33 +465,19 @@ class System:
         x = self.sphere_positions(centers, angles)[:, :2]
         if not np.all(np.isfinite(x)):
             raise ValueError("body centres/angles must be finite (got NaN or inf)")
-        if self.walls is not None:
-            bad = self.walls.outside(x[:, 1], self.min_gap)
-            if bad.size and isinstance(self.walls, PlaneWall):
-                i = int(bad[0])
-                b = int(self.body_of_sphere()[i])
-                raise OverlapError(
-                    f"body {b}: sphere {i} at y = {x[i, 1]:.6g} overlaps the wall plane: sphere "
-                    f"centres must lie at y >= {1 + self.min_gap:g} (radius 1 + "
-                    "System.min_gap from y = 0)",
-                    bodies=(b, -1), spheres=(i, -1), distance=float(x[i, 1]))
-            if bad.size:
-                i = int(bad[0])
-                b = int(self.body_of_sphere()[i])
-                gap = self.walls.gap
-                raise OverlapError(
-                    f"body {b}: sphere {i} at y = {x[i, 1]:.6g} overlaps a wall plane: sphere "
-                    f"centres must lie in [{1 + self.min_gap:g}, {gap - 1 - self.min_gap:g}] "
-                    f"(radius 1 + System.min_gap from y = 0 and y = H = {gap:g})",
-                    bodies=(b, -1), spheres=(i, -1),
-                    distance=float(min(x[i, 1], gap - x[i, 1])))
+        hit = self._boundary.wall_overlap(x[:, 1], self.min_gap)
+        if hit is not None:
+            i = hit.sphere
+            b = int(self.body_of_sphere()[i])
+            raise OverlapError(f"body {b}: {hit.message}", bodies=(b, -1), spheres=(i, -1),
+                               distance=hit.distance)
         if x.shape[0] < 2:
             return
         body = self.body_of_sphere()
         reach = 2.0 + self.min_gap - 1e-12
         shear = self.strain_offset(t)
         if shear != 0.0:
-            from sd.lees_edwards import pairs_within
+            from sd.boundaries.lees_edwards import pairs_within
 
             pairs, d = pairs_within(x, reach, self.cell[:2], shear)
             if len(pairs) == 0:

@@ -23,8 +23,8 @@ import math
 
 import numpy as np
 
-from sd.system import Box, Fiber, Sphere, System
-from sd.walls import Walls
+from sd.bodies.system import Box, Fiber, Sphere, System
+from sd.boundaries.walls import Walls
 
 __all__ = ["random_suspension", "areal_fraction", "cell_area", "DEFAULT_MARGIN"]
 

@@ -15,19 +15,29 @@ the orthorhombic length ≥ min(Lx, Lz), so the lattice's shortest vector is ≥
 any s: a cut-off below min(L)/2 sees at most one image of each pair, found by
 :func:`minimum_image`.
 
-This module holds the pure geometry: the offset, the minimum image, wrapping into the
-primary cell, the pair search, and unwrapping a saved trajectory.  Positions may be
+This module holds the geometry — the offset, the minimum image, wrapping into the primary
+cell, the pair search, unwrapping a saved trajectory — and the boundary model
+:class:`LeesEdwards` (``System(box=sd.Box(...), flow=sd.SimpleShear(rate > 0))``).  Positions may be
 (N, 2) (x, y) or (N, 3); the lengths then (2,) or (3,).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.spatial import cKDTree
 
-__all__ = ["offset", "minimum_image", "wrap", "pairs_within", "unwrap"]
+from sd.boundaries.box import PeriodicBox
+
+if TYPE_CHECKING:
+    from sd.bodies.system import System
+    from sd.boundaries.base import SolveContext
+    from sd.dynamics.state import State
+
+__all__ = ["offset", "minimum_image", "wrap", "pairs_within", "unwrap", "LeesEdwards"]
 
 
 def offset(rate: float, t: float, lx: float, ly: float) -> float:
@@ -171,3 +181,55 @@ def unwrap(t: np.ndarray, centers: np.ndarray, lengths: np.ndarray, rate: float)
         if n3 is not None:
             out[k, ..., 2] = c[k, ..., 2] + n3 * L[2]
     return out
+
+
+@dataclass(frozen=True)
+class LeesEdwards(PeriodicBox):
+    r"""A sheared periodic box (module docstring): the Ewald sums on the sheared lattice of
+    offset s(t), the pair search at the sheared minimum image, centres re-wrapped after each
+    step, and the bulk viscosity from the volume-average stress theorem (Batchelor 1970):
+    the mean velocity gradient is the imposed one, so σ_xy = μγ̇ + (1/V) Σ_b S_b,xy, i.e.
+
+        η_r = 1 + Σ_b S_b,xy / (V γ̇),   V = L_x L_y L_z
+
+    (the monolayer's bodies in one periodic layer of depth L_z).
+    """
+
+    name = "Lees–Edwards cell"
+    series = {"viscosity_stresslet": ()}
+    finite_series = ("viscosity_stresslet",)
+
+    def strain_offset(self, t: float) -> float:
+        """s(t) = (γ̇ t L_y) mod L_x."""
+        return offset(self.shear.rate, t, self.box.lx, self.box.ly)
+
+    def rewrap(self, centers: np.ndarray, t: float) -> tuple[np.ndarray, np.ndarray | None]:
+        """A centre that left through y = L_y re-enters at (x − s, y − L_y) (through y = 0 at
+        (x + s, y + L_y)) with s = s(t).  The solve sees only the disturbance U − u∞, the same
+        at either image, so the motion is continuous; the re-entered body's lab velocity is
+        lower by n₂ γ̇ L_y e_x (u∞ one row down): that is the returned jump."""
+        c, n2 = wrap(np.asarray(centers, dtype=float)[:, :2], self.box.lengths[:2],
+                     self.strain_offset(t))
+        if not np.any(n2):
+            return c, None
+        jump = np.zeros_like(c)
+        jump[:, 0] = -(n2 * self.shear.rate * self.box.ly)
+        return c, jump
+
+    def observe(self, ctx: SolveContext, state: State) -> None:
+        """The stresslet η_r of the sheared cell (class docstring)."""
+        state.viscosity_stresslet = 1.0 + ctx.stress_xy / (self.box.volume * self.shear.rate)
+
+
+#: The model's name in :data:`sd.boundaries.MODELS`.
+NAME = "Lees–Edwards cell"
+
+
+def applies(system: System) -> bool:
+    """Whether ``system``'s fields describe this model."""
+    return system.box is not None and system.flow.rate != 0.0
+
+
+def build(system: System) -> LeesEdwards:
+    """The model of ``system``."""
+    return LeesEdwards(system.box, system.flow, system.ewald_tolerance)

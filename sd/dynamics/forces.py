@@ -67,7 +67,7 @@ def repulsion_forces(
 
     Pairs of spheres of different bodies (``body`` labels) closer than the cut-off, with
     the minimum image in a periodic cell (``cell_xy``; ``shear`` its Lees–Edwards offset,
-    :mod:`sd.lees_edwards`); with ``planes`` = (y_lower, y_upper) or (y_lower,) and
+    :mod:`sd.boundaries.lees_edwards`); with ``planes`` = (y_lower, y_upper) or (y_lower,) and
     ``rep.walls`` also the sphere–plane repulsion.  Overlapping pairs (ε ≤ 0) raise
     ``ValueError``: the law is singular there.
 
@@ -83,7 +83,7 @@ def repulsion_forces(
     reach = 2.0 + rep.gap_cutoff
     pairs, d = np.zeros((0, 2), dtype=np.int64), np.zeros((0, 2))
     if n > 1 and cell_xy is not None and shear != 0.0:
-        from sd.lees_edwards import pairs_within
+        from sd.boundaries.lees_edwards import pairs_within
 
         pairs, d = pairs_within(x2, reach, np.asarray(cell_xy, dtype=float), shear)
         d = -d  # from j to i

@@ -13,7 +13,7 @@ Model (the paper, section 2, Fig 1; Nott & Brady 1994; Singh & Nott 2000):
   periodic in y with Ly = H + 4 + fluid_layer (paper: "a layer of fluid below the
   lower wall"), periodic in x with Lx = ``length`` and in z with Lz = ``depth``
   (the monolayer and the wall rows are replicated in z; see the ``wall_cell_z`` case
-  for how Lz was chosen).  The far field is the Ewald-summed M∞ of :mod:`sd.ewald`.
+  for how Lz was chosen).  The far field is the Ewald-summed M∞ of :mod:`sd.farfield.ewald`.
 * Mixed problem (paper eqs 4–6): the walls' velocities are given and their forces
   unknown, the particles' forces are given and their velocities unknown.  No ambient
   flow is imposed: the walls drive the flow, γ̇ = 2U/H (paper eq 10).
@@ -23,7 +23,7 @@ Model (the paper, section 2, Fig 1; Nott & Brady 1994; Singh & Nott 2000):
   R_ss = (M_ii − M_iW M_WW⁻¹ M_Wi)⁻¹ is its resistance next to the wall spheres W and
   u_bg = M_iW M_WW⁻¹ v_W the wall-driven background flow, both from the same M∞.  The
   exact sphere–plane result is f_i = R_ex (v_i − v_c) − R_ex,E e_c, with R_ex from
-  :mod:`sd.sphere_plane` (Brenner 1961; O'Neill 1964; Dean & O'Neill 1963; Goldman,
+  :mod:`sd.nearfield.sphere_plane` (Brenner 1961; O'Neill 1964; Dean & O'Neill 1963; Goldman,
   Cox & Brenner 1967) and (v_c, e_c) the Couette flow u_c(y) = U(2y/H − 1),
   Ω_c = −γ̇/2, E_c = γ̇/2 (e_x e_y + e_y e_x), which satisfies no-slip on both planes.
   The double-counting rule: the difference
@@ -44,9 +44,15 @@ Model (the paper, section 2, Fig 1; Nott & Brady 1994; Singh & Nott 2000):
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    from sd.bodies.system import Fiber, Sphere
+    from sd.boundaries.base import WallOverlap
 
 __all__ = [
     "Walls",
@@ -58,6 +64,9 @@ __all__ = [
     "WALL_INNER",
     "plane_resistance",
     "taper",
+    "check_gap_bodies",
+    "gap_overlap",
+    "wall_shear_stress",
 ]
 
 #: Default thickness of the pure-fluid layer below the lower wall (units of a), from the
@@ -95,8 +104,8 @@ class Walls:
 
     ``model="spheres"`` (default) is the paper's cell.  ``model="plane"`` is two smooth
     no-slip planes y = 0, y = H moving at ∓U (Couette flow between them) with the
-    Rotne–Prager–Blake far field (:mod:`sd.blake`, the two walls superposed) and the
-    exact sphere–plane near field (:mod:`sd.plane`): no wall spheres, no fluid layer and
+    Rotne–Prager–Blake far field (:mod:`sd.farfield.blake`, the two walls superposed) and the
+    exact sphere–plane near field (:mod:`sd.boundaries.planes`): no wall spheres, no fluid layer and
     no periodic cell — the bodies' hydrodynamics is unbounded along the walls.  For
     the plane model ``length`` × ``depth`` is only the nominal wall area A_W per cell
     that turns the excess wall force into η_r (a dilute periodic array's area per
@@ -231,8 +240,8 @@ class PlaneWall:
     """One smooth no-slip plane y = 0 at rest with the simple shear u = γ̇ y e_x above it.
 
     For single-body studies near one wall (the other far away): the far field is the
-    Rotne–Prager–Blake mobility (:mod:`sd.blake`), the near field the exact sphere–plane
-    resistance (:mod:`sd.plane`); no periodic cell, unbounded along the wall.
+    Rotne–Prager–Blake mobility (:mod:`sd.farfield.blake`), the near field the exact sphere–plane
+    resistance (:mod:`sd.boundaries.planes`); no periodic cell, unbounded along the wall.
     ``State.wall_force[0]`` is then the net force (Fx, Fy) the bodies' disturbance puts
     on the plane, which momentum balance makes Σ (forces the spheres exert on the
     fluid) — zero for force-free bodies.
@@ -298,7 +307,7 @@ def plane_resistance(delta: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray, 
     vanish for an isolated sphere.  The upper plane is the mirror y → −y (U_y, Ω_z and
     e_3 change sign).
     """
-    from sd.sphere_plane import resistance
+    from sd.nearfield.sphere_plane import resistance
 
     d = np.asarray(delta, dtype=float)
     Ft, Tt, Fr, Tr, Fs, Ts, Fn = resistance(d).T[:7]
@@ -320,3 +329,52 @@ def plane_resistance(delta: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray, 
         kk[up] = kk[up] * D[None, :, None] * D[None, None, :]
         ke[up] = -ke[up] * D[None, :]
     return kk, ke
+
+
+# -------------------------------------------------------------------------------------
+# What the two-wall models (rows and planes) share
+# -------------------------------------------------------------------------------------
+def check_gap_bodies(walls: Walls, fibers: tuple[Fiber, ...], spheres: tuple[Sphere, ...]
+                     ) -> None:
+    """Bodies fit the wall cell: inside the gap, shorter than L_x (``ValueError``); a fiber
+    longer than H is allowed with a warning (it cannot turn)."""
+    w = walls
+    for i, f in enumerate(fibers):
+        length = f.length
+        if length > w.length:
+            raise ValueError(
+                f"System.fibers[{i}]: a fiber of length {length:g} is longer than the cell "
+                f"(Walls.length = {w.length:g}); it would overlap its own periodic image"
+            )
+        if length > w.gap:
+            warnings.warn(
+                f"System.fibers[{i}] (length {length:g}) cannot turn in the gap "
+                f"H = {w.gap:g}: it will stop against a wall",
+                stacklevel=5,
+            )
+    for i, b in enumerate(list(fibers) + list(spheres)):
+        if not 0.0 < b.center[1] < w.gap:
+            raise ValueError(
+                f"body {i} has its centroid at y = {b.center[1]:g}, outside the gap "
+                f"0 < y < {w.gap:g} (Walls.gap)"
+            )
+
+
+def gap_overlap(walls: Walls, y: np.ndarray, min_gap: float) -> WallOverlap | None:
+    """The first sphere (centre heights ``y``) closer than ``min_gap`` to y = 0 or y = H."""
+    from sd.boundaries.base import WallOverlap
+
+    bad = walls.outside(y, min_gap)
+    if not bad.size:
+        return None
+    i = int(bad[0])
+    gap = walls.gap
+    return WallOverlap(
+        i, f"sphere {i} at y = {y[i]:.6g} overlaps a wall plane: sphere centres must lie in "
+        f"[{1 + min_gap:g}, {gap - 1 - min_gap:g}] (radius 1 + System.min_gap from y = 0 "
+        f"and y = H = {gap:g})", float(min(y[i], gap - y[i])))
+
+
+def wall_shear_stress(walls: Walls, wall_force: np.ndarray) -> float:
+    """σ_xy = F_x^W / A_W (paper eq 9), the mean of both walls (lower pushed +x, upper −x)."""
+    return float(0.5 * (wall_force[0, 0] - wall_force[1, 0]) / walls.area)

@@ -39,7 +39,7 @@ import math
 import numba
 import numpy as np
 
-from sd.assembly import position_map
+from sd.dynamics.assembly import position_map
 
 __all__ = ["BASIS", "grand_mobility", "pair_block", "self_block", "sym_to_vec", "vec_to_sym"]
 
@@ -251,7 +251,7 @@ def grand_mobility(positions: np.ndarray, components: np.ndarray | None = None) 
     Block layout [F | T | S] (rows: [U | Ω | E]) as in CONVENTIONS.md, (11N, 11N);
     symmetric, positive definite for non-overlapping spheres (centre distance ≥ 2).
     ``components`` (indices into the 11N layout, e.g. the monolayer set of
-    :func:`sd.rigid.component_index`) builds only those rows and columns, in that
+    :func:`sd.bodies.rigid.component_index`) builds only those rows and columns, in that
     order — equal to ``M[np.ix_(c, c)]`` without forming the full matrix.
     """
     x = np.ascontiguousarray(positions, dtype=float)

@@ -1,6 +1,6 @@
 r"""Rotne–Prager–Blake far-field FTS mobility of spheres next to no-slip plane walls.
 
-The wall correction ΔM to the unbounded grand mobility M∞ (sd/mobility.py) for spheres of
+The wall correction ΔM to the unbounded grand mobility M∞ (sd/farfield/mobility.py) for spheres of
 radius a = 1 in fluid of viscosity 1 bounded by a no-slip plane (Swan & Brady 2007, Phys.
 Fluids 19, 113306), and the two-wall superposition M∞ + ΔM_lower + ΔM_upper of Swan & Brady
 2010 (Phys. Fluids 22, 103301).  Geometry (CONVENTIONS.md): the wall normal is **y**; a wall
@@ -78,9 +78,9 @@ a wall lose SPD (a chain of 10 touching spheres on the lower wall: smallest eige
 Upper walls use the reflection y → 2y_w − y: ΔM(x) = D ΔM⁺(x′) D with D the parity of each
 component (vectors (+, −, +), pseudovectors (−, +, −), b1..b5 (+, +, −, +, −)).
 
-Layout as in ``sd.mobility.grand_mobility``: generalised force [F (3N) | T (3N) | S (5N)],
+Layout as in ``sd.farfield.mobility.grand_mobility``: generalised force [F (3N) | T (3N) | S (5N)],
 velocity [U − u∞ | Ω − Ω∞ | −E∞]; ``components`` selects rows and columns (e.g.
-``sd.rigid.active_index(n, True)`` for the monolayer).
+``sd.bodies.rigid.active_index(n, True)`` for the monolayer).
 """
 
 from __future__ import annotations
@@ -91,8 +91,8 @@ from collections.abc import Sequence
 import numba
 import numpy as np
 
-from sd.assembly import position_map
-from sd.mobility import BASIS, grand_mobility
+from sd.dynamics.assembly import position_map
+from sd.farfield.mobility import BASIS, grand_mobility
 
 __all__ = ["SIGNS", "blake_mobility", "wall_block", "wall_correction"]
 
@@ -477,7 +477,7 @@ def wall_correction(x: np.ndarray, plane_y: float, side: int = 1,
 
     ``side`` = +1: fluid at y > plane_y (a lower wall); −1: fluid at y < plane_y (an upper
     wall).  Self (sphere–own image) and pair terms; rows/columns in the layout and order
-    of :func:`sd.mobility.grand_mobility` with the same ``components``, so
+    of :func:`sd.farfield.mobility.grand_mobility` with the same ``components``, so
     ``grand_mobility(x, components=c) + wall_correction(x, y0, s, components=c)`` is the
     Rotne–Prager–Blake grand mobility.  Every centre must be on the fluid side.
     """

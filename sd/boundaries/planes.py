@@ -8,13 +8,13 @@ the planes exactly, and the grand resistance (Swan & Brady 2007, Phys. Fluids 19
 
     R = (M_RPB)⁻¹ + Σ_pairs (R2B − R2B∞) + Σ_{i, p} w(δ_ip) (R_ex(δ_ip) − R_1,p(δ_ip)),
 
-with M_RPB the Rotne–Prager–Blake far field (:mod:`sd.blake`; the single-wall image
+with M_RPB the Rotne–Prager–Blake far field (:mod:`sd.farfield.blake`; the single-wall image
 corrections of both planes superposed), R2B − R2B∞ the two-sphere lubrication of
-:mod:`sd.lubrication`, and for every sphere i and plane p at surface gap δ:
+:mod:`sd.nearfield.lubrication`, and for every sphere i and plane p at surface gap δ:
 
 * R_ex(δ): the exact resistance of one sphere next to one plane (Brenner 1961;
-  Goldman, Cox & Brenner 1967; :mod:`sd.sphere_plane`, mapped to the cell's frame by
-  :func:`sd.walls.plane_resistance`): the (U_x, U_y, Ω_z) block and its coupling to
+  Goldman, Cox & Brenner 1967; :mod:`sd.nearfield.sphere_plane`, mapped to the cell's frame by
+  :func:`sd.boundaries.walls.plane_resistance`): the (U_x, U_y, Ω_z) block and its coupling to
   the shear strain e₃ (the rows and columns the exact solutions give);
 * R_1,p(δ) = [M_RPB of the one sphere and the plane p alone]⁻¹: what the far field
   already holds of the same sphere–plane interaction (the "double counting" removed,
@@ -45,14 +45,30 @@ exactly — zero for force-free bodies, whatever their position.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from sd.mobility import grand_mobility
-from sd.rigid import active_index
+from sd.bodies.rigid import active_index
+from sd.boundaries.base import Boundary, SolveContext, WallOverlap
+from sd.boundaries.walls import (
+    PlaneWall,
+    Walls,
+    check_gap_bodies,
+    gap_overlap,
+    plane_resistance,
+    wall_shear_stress,
+)
+from sd.dynamics.assembly import position_map, sphere_rows
+from sd.farfield.mobility import grand_mobility
 
-__all__ = ["PLANE_INNER", "PLANE_CUTOFF", "plane_terms", "plane_wall_force", "one_sphere_far",
-           "plane_mobility", "slab_correction"]
+if TYPE_CHECKING:
+    from sd.bodies.system import Fiber, SimpleShear, Sphere, System
+    from sd.dynamics.state import State
+
+__all__ = ["PLANE_INNER", "PLANE_CUTOFF", "Planes", "plane_terms", "plane_wall_force",
+           "one_sphere_far", "plane_mobility", "slab_correction"]
 
 #: The exact-minus-far-field sphere–plane correction acts fully for gaps δ ≤ PLANE_INNER
 #: and is tapered to zero at δ = PLANE_CUTOFF (units of a); see ``plane_sphere_wall``.
@@ -60,13 +76,13 @@ PLANE_INNER = 4.0
 PLANE_CUTOFF = 8.0
 
 #: Slots of one sphere's monolayer rows (U_x, U_y, Ω_z, e1, e2, e3) in the 22-entry
-#: pair layout [F1, F2, T1, T2, S1, S2] of :mod:`sd.lubrication`.
+#: pair layout [F1, F2, T1, T2, S1, S2] of :mod:`sd.nearfield.lubrication`.
 _SLOTS = np.array([0, 1, 8, 12, 13, 14])
 
 
 def slab_correction(x: np.ndarray, H: float, components: np.ndarray) -> np.ndarray:
     """The Oseen-level residual of the slab Green's function against the superposed
-    single-wall images (:mod:`sd.slab`), on the U–F rows of the active set ``components``.
+    single-wall images (:mod:`sd.farfield.slab`), on the U–F rows of the active set ``components``.
 
     Superposing two Blake images is wrong at first order in a/H (a sphere at the
     midplane: 2·9/16 instead of Faxén's 1.004) and, for pairs far apart (ρ ≫ H), leaves
@@ -74,8 +90,7 @@ def slab_correction(x: np.ndarray, H: float, components: np.ndarray) -> np.ndarr
     not even positive definite); the residual G_slab − G∞ − W_lower − W_upper restores
     both at the point-force level.  Its Faxén-Laplacian terms, O((a/H)³), are left out.
     """
-    from sd.assembly import position_map
-    from sd.slab import pair_residual, self_residual
+    from sd.farfield.slab import pair_residual, self_residual
 
     n = x.shape[0]
     where = position_map(11 * n, components)
@@ -100,7 +115,7 @@ def slab_correction(x: np.ndarray, H: float, components: np.ndarray) -> np.ndarr
 def plane_mobility(walls, x: np.ndarray, components: np.ndarray) -> np.ndarray:
     """The plane model's far field: RPB with each plane's image correction (Swan & Brady
     2007), and for two planes the slab residual (:func:`slab_correction`)."""
-    from sd.blake import blake_mobility
+    from sd.farfield.blake import blake_mobility
 
     M = blake_mobility(x, walls.planes, components=components)
     if len(walls.planes) == 2:
@@ -119,7 +134,7 @@ def one_sphere_far(y: float, plane_y: float, side: int) -> np.ndarray:
     """R_1: the 6 × 6 monolayer far-field resistance of one sphere at height y next to
     the plane (plane_y, side) alone, inverse of its RPB mobility (rows U_x, U_y, Ω_z,
     e1, e2, e3)."""
-    from sd.blake import wall_correction
+    from sd.farfield.blake import wall_correction
 
     x = np.array([[0.0, y, 0.0]])
     idx = active_index(1, True)
@@ -147,12 +162,10 @@ def plane_terms(walls, x: np.ndarray, where: np.ndarray, floor: float
     """Sphere–plane corrections w(δ)(R_ex − R_1) as one-sphere "pairs" (loc, blocks).
 
     ``x`` the sphere centres (n, 3), ``where`` the map from the 11n grand layout to the
-    active rows (:func:`sd.assembly.position_map`), ``floor`` the smallest gap used
+    active rows (:func:`sd.dynamics.assembly.position_map`), ``floor`` the smallest gap used
     (``System.lubrication_floor``).  Returns loc (m, 22) and blocks (m, 22, 22) in the
-    layout of :func:`sd.solver.lubrication_terms` (the second sphere's slots −1).
+    layout of :func:`sd.dynamics.solver.lubrication_terms` (the second sphere's slots −1).
     """
-    from sd.walls import plane_resistance
-
     n = x.shape[0]
     locs, blks = [], []
     for plane_y, side in walls.planes:
@@ -206,3 +219,116 @@ def plane_wall_force(walls, y: np.ndarray, F: np.ndarray, T_z: np.ndarray,
     out[0, 0] = base + lower
     out[1, 0] = -base + upper
     return out
+
+
+@dataclass(frozen=True)
+class Planes(Boundary):
+    """Smooth no-slip planes (module docstring): ``walls`` is an :class:`sd.Walls` with
+    ``model="plane"`` (two planes at ∓U) or an :class:`sd.PlaneWall` (one plane at rest)."""
+
+    walls: Walls | PlaneWall
+    shear: SimpleShear  #: the Couette flow's shear, γ̇ of the walls
+    name = "smooth planes"
+    series = {"wall_force": (2, 2), "wall_torque": (2,), "viscosity": (),
+              "viscosity_stresslet": ()}
+    #: none: the model reports the undefined ones (normal force, torque, η_r at rest) as NaN
+    finite_series = ()
+
+    @property
+    def flow(self) -> SimpleShear:
+        """The shear of the Couette (or simple-shear) ambient flow."""
+        return self.shear
+
+    @property
+    def reference_speed(self) -> float:
+        """γ̇ a above one plane, the wall speed U between two."""
+        return self.walls.shear_rate if isinstance(self.walls, PlaneWall) else self.walls.speed
+
+    def validate(self, fibers: tuple[Fiber, ...], spheres: tuple[Sphere, ...], system: System
+                 ) -> tuple[tuple[Fiber, ...], tuple[Sphere, ...]]:
+        """Centroids in the fluid (above y = 0; two planes: inside the gap, fibers shorter
+        than the nominal L_x)."""
+        if isinstance(self.walls, PlaneWall):
+            for i, b in enumerate(list(fibers) + list(spheres)):
+                if not b.center[1] > 0.0:
+                    raise ValueError(f"body {i} has its centroid at y = {b.center[1]:g}, below "
+                                     "the wall plane y = 0 (PlaneWall: fluid at y > 0)")
+        else:
+            check_gap_bodies(self.walls, fibers, spheres)
+        return fibers, spheres
+
+    def wall_overlap(self, y: np.ndarray, min_gap: float) -> WallOverlap | None:
+        """A sphere closer than ``min_gap`` to a plane."""
+        if not isinstance(self.walls, PlaneWall):
+            return gap_overlap(self.walls, y, min_gap)
+        bad = self.walls.outside(y, min_gap)
+        if not bad.size:
+            return None
+        i = int(bad[0])
+        return WallOverlap(
+            i, f"sphere {i} at y = {y[i]:.6g} overlaps the wall plane: sphere centres must lie "
+            f"at y >= {1 + min_gap:g} (radius 1 + System.min_gap from y = 0)", float(y[i]))
+
+    def repulsion_planes(self) -> tuple[float, ...]:
+        """The planes' y."""
+        return tuple(self.walls.plane_y())
+
+    def ambient_velocity(self, x: np.ndarray) -> np.ndarray:
+        """u∞ = the Couette flow (two planes) or γ̇ y (one plane at rest): no slip on the
+        planes."""
+        u = np.zeros_like(x, dtype=float)
+        u[:, 0] = self.walls.couette(x[:, 1])
+        return u
+
+    def mobility(self, x: np.ndarray, components: np.ndarray, monolayer: bool,
+                 t: float) -> np.ndarray:
+        """Rotne–Prager–Blake with the slab residual (:func:`plane_mobility`)."""
+        return plane_mobility(self.walls, x, components)
+
+    def pair_rules(self, t: float) -> dict:
+        """Unbounded along the planes; each pair once."""
+        return {"box": None, "nearest_image_only": True, "shear": 0.0}
+
+    def near_field(self, ctx: SolveContext, loc: np.ndarray, blocks: np.ndarray,
+                   f_c: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The sphere–plane corrections (:func:`plane_terms`) beside the pairs."""
+        x = ctx.x
+        n = x.shape[0]
+        where = position_map(11 * n, active_index(n, ctx.system.monolayer))
+        p_loc, p_blocks = plane_terms(self.walls, x, where, ctx.system.lubrication_floor)
+        if len(p_loc):
+            loc = np.vstack([loc.reshape(-1, 22), p_loc])
+            blocks = np.concatenate([blocks.reshape(-1, 22, 22), p_blocks])
+        return loc, blocks, f_c
+
+    def observe(self, ctx: SolveContext, state: State) -> None:
+        """Wall force, η_r and the stresslet η_r (module docstring)."""
+        pw = self.walls
+        x, f = ctx.x, ctx.f
+        n = x.shape[0]
+        rows = sphere_rows(n, np.arange(n))
+        F = f[rows[:, :2]]
+        force = plane_wall_force(pw, x[:, 1], F, f[rows[:, 2]], f[rows[:, 5]])
+        state.wall_force = force
+        state.wall_torque = np.full(2, np.nan)
+        state.wall_positions = np.zeros((0, 3))
+        if pw.planes == ((0.0, 1),) or pw.shear_rate == 0.0:  # no Couette stress to compare
+            state.viscosity = state.viscosity_stresslet = float("nan")
+            return
+        stress = wall_shear_stress(pw, force)
+        state.viscosity = stress / (pw.shear_rate * 1.0)  # particle-free: μ γ̇ (μ = 1)
+        state.viscosity_stresslet = 1.0 + ctx.stress_xy / (pw.gap * pw.area * pw.shear_rate)
+
+
+#: The model's name in :data:`sd.boundaries.MODELS`.
+NAME = "smooth planes"
+
+
+def applies(system: System) -> bool:
+    """Whether ``system``'s fields describe this model."""
+    return system.walls is not None and system.walls.model == "plane"
+
+
+def build(system: System) -> Planes:
+    """The model of ``system``."""
+    return Planes(system.walls, type(system.flow)(system.walls.shear_rate))

@@ -1,5 +1,5 @@
 r"""The paper's rigidity scheme: a fiber as free spheres held together, beside the exact
-rigid-body constraint of :mod:`sd.rigid` (``sd.simulate(..., rigidity="paper")``).
+rigid-body constraint of :mod:`sd.bodies.rigid` (``sd.simulate(..., rigidity="paper")``).
 
 What the paper says (section 2, the paragraph after eq 7)::
 
@@ -103,27 +103,20 @@ Measured (``rigidity_scheme`` case, one fiber in unbounded unit shear with lubri
 from __future__ import annotations
 
 import math
-import sys
-import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from sd.forces import Repulsion, repulsion_forces
-from sd.integrate import (
-    RunState,
-    SimulationError,
-    Trajectory,
-    _check_resume,
-    step_sizes,
-)
-from sd.linalg import blas_threads
-from sd.solver import State, _solve_at
-from sd.system import OverlapError, Sphere, System, as_bool
+from sd.bodies.system import Sphere, System
+from sd.dynamics.forces import Repulsion, repulsion_forces
+from sd.dynamics.linalg import blas_threads
+from sd.dynamics.solver import State, solve_at
+from sd.dynamics.stepping import Cursor, Stepper
+from sd.dynamics.trajectory import RunState
 
 __all__ = ["RIGIDITY", "TORQUES", "PAPER_METHODS", "PaperRigidity", "PaperScheme", "Lagged",
-           "StepResult", "resolve_rigidity", "simulate_paper"]
+           "StepResult", "resolve_rigidity", "PaperStepper"]
 
 #: The values ``sd.simulate(..., rigidity=...)`` accepts as text.
 RIGIDITY = ("exact", "paper")
@@ -243,7 +236,7 @@ class PaperScheme:
             lubrication_cutoff=system.lubrication_cutoff,
             lubrication_floor=system.lubrication_floor,
             ewald_tolerance=system.ewald_tolerance)
-        n_all = self.n + (0 if system.walls is None else 2 * system.walls.n_per_wall)
+        n_all = self.n + system.boundary.n_prescribed_spheres
         self._threads = (6 if system.monolayer else 11) * n_all
 
     # -- loads ----------------------------------------------------------------------------
@@ -298,14 +291,14 @@ class PaperScheme:
         loads = frozen.copy()
         sys_ = self.system
         if sys_.repulsion is not None:
-            planes = (0.0, sys_.walls.gap) if sys_.walls is not None else None
             cell = None if sys_.cell is None else sys_.cell[:2]
             loads[:, :2] += repulsion_forces(x, self.body, sys_.repulsion, sys_.force_unit,
-                                             cell, planes)
+                                             cell, sys_.boundary.repulsion_planes(),
+                                             shear=sys_.strain_offset(t))
         with blas_threads(self._threads):
-            # _solve_at is the solver's own path (solve_configuration minus the overlap
+            # solve_at is the solver's own path (solve_configuration minus the overlap
             # check, which would refuse the touching spheres of a fiber as free bodies)
-            st = _solve_at(self.free, x, x[:, :2].copy(), np.arange(self.n),
+            st = solve_at(self.free, x, x[:, :2].copy(), np.arange(self.n),
                            self.lubrication, "auto", float(t), loads)
         if not (np.all(np.isfinite(st.sphere_velocity)) and np.all(np.isfinite(st.sphere_omega))):
             raise FloatingPointError("the free-sphere solve returned non-finite velocities")
@@ -381,182 +374,63 @@ class PaperScheme:
                           self.body_omega(x, st), stretch, bend, spin)
 
 
-def simulate_paper(
-    system: System,
-    t_end: float,
-    dt: float,
-    method: str,
-    lubrication: bool,
-    save_every: int,
-    progress: bool | Callable[[float, float], None],
-    checkpoint: str | None,
-    checkpoint_every: int,
-    *,
-    t_start: float,
-    initial: tuple[np.ndarray, np.ndarray] | None,
-    resume: Trajectory | None,
-    max_steps: int | None,
-    meta: dict | None,
-    params: PaperRigidity,
-) -> Trajectory:
-    """:func:`sd.simulate` with ``rigidity`` = the paper's scheme (called from there, which
-    has validated the common arguments; same returns, checkpoints, restart and faults).
+class PaperStepper(Stepper):
+    """:func:`sd.simulate` with ``rigidity`` = the paper's scheme, in the stepping core
+    (:func:`sd.dynamics.stepping.run_steps`: same returns, checkpoints, restart and faults).
 
-    The checkpoint's :class:`sd.integrate.RunState` carries the lagged per-sphere state, so
-    a resumed run is bit-identical to an uninterrupted one.  ``meta["rigidity"]`` records
-    the parameters and, over this call's steps, the largest stretch and bend of a chain
-    before its correction and the largest sphere spin.
+    The lagged state is the per-sphere :class:`Lagged` (None before the first step), which
+    the checkpoint's :class:`sd.dynamics.trajectory.RunState` carries, so a resumed run is
+    bit-identical to an uninterrupted one.  ``meta["rigidity"]`` records the parameters
+    and, over this call's steps, the largest stretch and bend of a chain before its
+    correction and the largest sphere spin.
     """
-    lubrication = as_bool("lubrication", lubrication)
-    if method not in PAPER_METHODS:
-        raise ValueError(f"method must be one of {PAPER_METHODS} with rigidity='paper' (the "
-                         f"lagged loads leave AB2 no consistent history), got {method!r}")
-    if max_steps is not None and (isinstance(max_steps, bool) or not isinstance(max_steps, int)
-                                  or max_steps < 0):
-        raise ValueError(f"max_steps must be None or an integer >= 0, got {max_steps!r}")
-    if meta is not None and not isinstance(meta, dict):
-        raise ValueError(f"meta must be a dict or None, got {type(meta).__name__}")
-    scheme = PaperScheme(system, params, lubrication)
-    nb = system.n_bodies
-    walls = system.walls is not None
-    lagged: Lagged | None = None
-    if resume is not None:
-        st0 = _check_resume(system, resume, t_end, dt, method, lubrication, save_every,
-                            t_start, initial)
-        if st0.rigidity != params.tag:
-            raise ValueError(f"resume: rigidity must be the resumed run's "
-                             f"({st0.rigidity or 'exact'}), got {params.tag}")
-        t_start = st0.t_start
-        if st0.sphere_velocity is not None:
-            lagged = Lagged(st0.sphere_velocity.copy(), st0.sphere_spin.copy(),
-                            st0.sphere_torque.copy())
-        cur = (st0.step, float(st0.t), st0.centers.copy(), st0.angles.copy(), lagged)
-        saved = [(float(resume.t[i]), resume.body_center[i].copy(),
-                  resume.body_angle[i].copy()) for i in range(resume.t.size)]
-        ws: list[dict] = []
-        for i in range(resume.t.size):
-            o = {"omega": resume.body_omega[i].copy()}
-            if walls and resume.wall_force is not None:
-                o.update(wall_force=resume.wall_force[i], wall_torque=resume.wall_torque[i],
-                         viscosity=resume.viscosity[i],
-                         viscosity_stresslet=resume.viscosity_stresslet[i])
-            ws.append(o)
-    else:
-        if initial is None:
-            c, a = system.body_centers().copy(), system.body_angles().copy()
-        else:
-            try:
-                c = np.array(initial[0], dtype=float).reshape(nb, 2)
-                a = np.array(initial[1], dtype=float).reshape(nb)
-            except (TypeError, ValueError, IndexError):
-                raise ValueError(f"initial must be (centers (n_bodies, 2), angles (n_bodies,)) "
-                                 f"with n_bodies = {nb}") from None
-            system.check_overlaps(c, a)
-        t_start = float(t_start)
-        cur = (0, t_start, c, a, None)
-        saved = [(t_start, c.copy(), a.copy())]
-        ws = []
-    steps = step_sizes(float(t_end) - t_start, float(dt))
-    n_steps = steps.size
-    diag = {"max_stretch": 0.0, "max_bend": 0.0, "max_spin": 0.0}
-    run_meta = dict(resume.meta) if resume is not None else {}
-    run_meta.update(meta or {})
-    run_meta.update({"dt": dt, "method": method, "lubrication": lubrication,
-                     "interrupted": False, "t_start": t_start, "t_end": float(t_end),
-                     "save_every": save_every, "n_steps": int(n_steps)})
-    run_meta.pop("error", None)
 
-    def obs_of(st: State, om: np.ndarray) -> dict:
+    label = "sd.simulate (rigidity='paper')"
+    progress_label = "sd.simulate (paper rigidity)"
+
+    def __init__(self, system: System, params: PaperRigidity, lubrication: bool,
+                 method: str) -> None:
+        self.scheme = PaperScheme(system, params, lubrication)
+        self.params = params
+        self.method = method
+        self.series = tuple(system.boundary.series)
+        self.diag = {"max_stretch": 0.0, "max_bend": 0.0, "max_spin": 0.0}
+
+    def _obs(self, st: State, om: np.ndarray) -> dict:
         o = {"omega": om}
-        if walls:
-            o.update(wall_force=st.wall_force, wall_torque=st.wall_torque,
-                     viscosity=st.viscosity, viscosity_stresslet=st.viscosity_stresslet)
+        o.update({k: getattr(st, k) for k in self.series})
         return o
 
-    def is_save(k: int) -> bool:
-        return k == 0 or k % save_every == 0 or k == n_steps
+    def resume_lag(self, state: RunState, dt: float) -> Lagged | None:
+        """The lagged per-sphere state of the checkpoint."""
+        if state.sphere_velocity is None:
+            return None
+        return Lagged(state.sphere_velocity.copy(), state.sphere_spin.copy(),
+                      state.sphere_torque.copy())
 
-    def snapshot() -> Trajectory:
-        done, t_cur, c_cur, a_cur, lag = cur
-        if is_save(done) and saved[-1][0] != t_cur:
-            saved.append((t_cur, c_cur.copy(), a_cur.copy()))
-        om = list(ws)
-        n = len(saved)
-        if len(om) < n:
-            try:
-                om.append(obs_of(*scheme.observe(saved[-1][1], saved[-1][2], saved[-1][0],
-                                                 lag)))
-            except Exception:  # the last saved state itself cannot be solved
-                n -= 1
-        n = min(n, len(om))
-        extra = {}
-        if walls:
-            shapes = {"wall_force": (2, 2), "wall_torque": (2,), "viscosity": (),
-                      "viscosity_stresslet": ()}
-            extra = {k: np.asarray([o[k] for o in om[:n]], dtype=float).reshape(-1, *shp)
-                     for k, shp in shapes.items()}
-        state = RunState(step=done, t=t_cur, centers=c_cur.copy(), angles=a_cur.copy(),
-                         t_start=t_start, t_end=float(t_end), dt=float(dt), method=method,
-                         lubrication=lubrication, save_every=save_every, rigidity=params.tag,
-                         sphere_velocity=None if lag is None else lag.velocity.copy(),
-                         sphere_spin=None if lag is None else lag.spin.copy(),
-                         sphere_torque=None if lag is None else lag.torque.copy())
-        m = dict(run_meta, steps_done=done, complete=done == n_steps,
-                 rigidity=dict(asdict(params), scheme="paper", **diag))
-        return Trajectory(t=np.asarray([s[0] for s in saved[:n]], dtype=float),
-                          body_center=np.asarray([s[1] for s in saved[:n]],
-                                                 dtype=float).reshape(-1, nb, 2),
-                          body_angle=np.asarray([s[2] for s in saved[:n]],
-                                                dtype=float).reshape(-1, nb),
-                          body_omega=np.asarray([o["omega"] for o in om[:n]],
-                                                dtype=float).reshape(-1, nb),
-                          n_fibers=len(system.fibers), meta=m, state=state, **extra)
+    def step(self, cur: Cursor, h: float, record: Callable[[dict], None]
+             ) -> tuple[np.ndarray, np.ndarray, Lagged]:
+        """One step of :class:`PaperScheme` (its diagnostics kept for ``meta``)."""
+        res = self.scheme.step(cur.centers, cur.angles, cur.t, h, self.method, cur.lag)
+        record(self._obs(res.state, res.body_omega))
+        d = self.diag
+        d["max_stretch"] = max(d["max_stretch"], res.stretch)
+        d["max_bend"] = max(d["max_bend"], res.bend)
+        d["max_spin"] = max(d["max_spin"], res.spin)
+        return res.centers, res.angles, res.lagged
 
-    step0 = cur[0]
-    last_step = n_steps if max_steps is None else min(n_steps, step0 + max_steps)
-    t0 = last = time.perf_counter()
-    try:
-        for step in range(step0, last_step):
-            _, t, c, a, lag = cur
-            h = float(steps[step])
-            try:
-                res = scheme.step(c, a, t, h, method, lag)
-                if len(ws) < len(saved):
-                    ws.append(obs_of(res.state, res.body_omega))
-                system.check_overlaps(res.centers, res.angles)
-            except (ValueError, FloatingPointError, np.linalg.LinAlgError) as exc:
-                run_meta["error"] = f"{type(exc).__name__}: {exc}"
-                traj = snapshot()
-                if checkpoint:
-                    traj.save_checkpoint(checkpoint)
-                what = "an overlap" if isinstance(exc, OverlapError) else type(exc).__name__
-                t_good = float(traj.t[-1]) if traj.t.size else math.nan
-                raise SimulationError(
-                    f"sd.simulate (rigidity='paper') stopped by {what} in the step from "
-                    f"t = {t:.6g} to {t + h:.6g}: {exc}. The trajectory up to t = "
-                    f"{t_good:.6g} is on this exception (.trajectory)"
-                    + (f" and in {checkpoint}" if checkpoint else "")
-                    + "; a smaller dt may avoid it", traj, t_good) from exc
-            diag["max_stretch"] = max(diag["max_stretch"], res.stretch)
-            diag["max_bend"] = max(diag["max_bend"], res.bend)
-            diag["max_spin"] = max(diag["max_spin"], res.spin)
-            t_new = float(t_end) if step == n_steps - 1 else t + h
-            cur = (step + 1, t_new, res.centers, res.angles, res.lagged)
-            if is_save(step + 1):
-                saved.append((t_new, res.centers.copy(), res.angles.copy()))
-            if checkpoint and (step + 1) % checkpoint_every == 0:
-                snapshot().save_checkpoint(checkpoint)
-            if callable(progress):
-                progress(t_new, t_end)
-            elif progress and time.perf_counter() - last > 5.0:
-                last = time.perf_counter()
-                print(f"  sd.simulate (paper rigidity): t = {t_new:.4g} / {t_end:.4g} "
-                      f"({time.perf_counter() - t0:.1f} s)", file=sys.stderr, flush=True)
-    except KeyboardInterrupt:
-        run_meta["interrupted"] = True
-        print(f"  sd.simulate: interrupted at t = {cur[1]:.4g}; returning the run so far",
-              file=sys.stderr, flush=True)
-    traj = snapshot()
-    if checkpoint:
-        traj.save_checkpoint(checkpoint)
-    return traj
+    def observe(self, centers: np.ndarray, angles: np.ndarray, t: float,
+                lag: Lagged | None) -> dict:
+        """The free-sphere solve a step from there would start with."""
+        return self._obs(*self.scheme.observe(centers, angles, t, lag))
+
+    def state_fields(self, lag: Lagged | None) -> dict:
+        """The parameters and the lagged per-sphere state."""
+        return {"rigidity": self.params.tag,
+                "sphere_velocity": None if lag is None else lag.velocity.copy(),
+                "sphere_spin": None if lag is None else lag.spin.copy(),
+                "sphere_torque": None if lag is None else lag.torque.copy()}
+
+    def meta(self) -> dict:
+        """The parameters and the largest stretch, bend and spin seen."""
+        return {"rigidity": dict(asdict(self.params), scheme="paper", **self.diag)}

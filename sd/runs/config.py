@@ -36,7 +36,7 @@ Schema (every table and key optional unless marked *required*; defaults in brack
     dt = 0.1                       #   *required*, 0 < dt <= t_end
     method = "rk4"                 #   "rk4" | "ab2" | "euler"
     save_every = 1                 #   save every N steps
-    rigidity = "exact"             #   "exact" (rigid bodies) | "paper" (sd.penalty: free
+    rigidity = "exact"             #   "exact" (rigid bodies) | "paper" (sd.dynamics.penalty: free
                                    #   spheres + forces, torques, straight-line correction;
                                    #   method "euler" or "rk4")
     [rigidity]                     # the paper scheme's parameters (sd.PaperRigidity); only
@@ -97,7 +97,7 @@ __all__ = [
 #: Output formats ``[output] formats`` accepts.
 FORMATS = ("npz", "vtu", "xdmf", "csv")
 _METHODS = ("rk4", "ab2", "euler")
-# copies of sd.penalty's RIGIDITY, TORQUES and PAPER_METHODS (tests/test_penalty.py checks
+# copies of sd.dynamics.penalty's RIGIDITY, TORQUES and PAPER_METHODS (tests/test_penalty.py checks
 # they agree), so that the schema reads without importing the solver
 _RIGIDITY = ("exact", "paper")
 _TORQUES = ("hold", "drag", "internal", "none")
@@ -128,7 +128,7 @@ class WallsConfig:
 
     def build(self) -> Any:
         """The :class:`sd.Walls`."""
-        from sd.walls import Walls
+        from sd.boundaries.walls import Walls
 
         return Walls(**dataclasses.asdict(self))
 
@@ -141,7 +141,7 @@ class PlaneWallConfig:
 
     def build(self) -> Any:
         """The :class:`sd.PlaneWall`."""
-        from sd.walls import PlaneWall
+        from sd.boundaries.walls import PlaneWall
 
         return PlaneWall(self.shear_rate)
 
@@ -157,7 +157,7 @@ class BoxConfig:
 
     def build(self) -> Any:
         """The :class:`sd.Box`."""
-        from sd.system import Box
+        from sd.bodies.system import Box
 
         return Box(self.lx, self.ly, self.lz)
 
@@ -170,7 +170,7 @@ class FlowConfig:
 
     def build(self) -> Any:
         """The :class:`sd.SimpleShear`."""
-        from sd.system import SimpleShear
+        from sd.bodies.system import SimpleShear
 
         return SimpleShear(self.rate)
 
@@ -188,7 +188,7 @@ class FiberConfig:
 
     def build(self) -> Any:
         """The :class:`sd.Fiber`."""
-        from sd.system import Fiber
+        from sd.bodies.system import Fiber
 
         return Fiber(**dataclasses.asdict(self))
 
@@ -203,7 +203,7 @@ class SphereConfig:
 
     def build(self) -> Any:
         """The :class:`sd.Sphere`."""
-        from sd.system import Sphere
+        from sd.bodies.system import Sphere
 
         return Sphere(**dataclasses.asdict(self))
 
@@ -230,7 +230,7 @@ class RepulsionConfig:
 
     def build(self) -> Any:
         """The :class:`sd.Repulsion`."""
-        from sd.forces import Repulsion
+        from sd.dynamics.forces import Repulsion
 
         return Repulsion(F0=self.F0, tau=self.tau, walls=self.walls)
 
@@ -268,7 +268,7 @@ class RigidityConfig:
 
     def build(self) -> Any:
         """The :class:`sd.PaperRigidity`."""
-        from sd.penalty import PaperRigidity
+        from sd.dynamics.penalty import PaperRigidity
 
         return PaperRigidity(**dataclasses.asdict(self))
 
@@ -383,7 +383,7 @@ class RunConfig:
     def build_system(self) -> Any:
         """The :class:`sd.System` this config describes (a random suspension is placed
         with ``seed``).  Overlaps and an unreachable areal fraction raise ``ValueError``."""
-        from sd.system import System
+        from sd.bodies.system import System
 
         kw: dict[str, Any] = {
             "lubrication_cutoff": self.solver.lubrication_cutoff,
@@ -398,7 +398,7 @@ class RunConfig:
         box = None if self.box is None else self.box.build()
         where = f"{self.source}: " if self.source else ""
         if self.suspension is not None:
-            from sd.suspension import random_suspension
+            from sd.bodies.suspension import random_suspension
 
             s = self.suspension
             try:
@@ -422,11 +422,6 @@ class RunConfig:
 # ----------------------------------------------------------------------------------------
 # Validation
 # ----------------------------------------------------------------------------------------
-
-
-def _type_name(hint: Any) -> str:
-    return {float: "a number", int: "an integer", bool: "true or false",
-            str: "a string"}.get(hint, str(hint))
 
 
 def _check_value(key: str, value: Any, hint: Any, meta: dict) -> Any:

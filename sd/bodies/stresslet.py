@@ -8,7 +8,7 @@ the traction over its surface; about a point c (the centroid),
 with S_k the sphere's own stresslet and F_k the hydrodynamic force on it (in a rigid fiber
 balanced by the constraint forces, whose force dipole so enters the fiber's stress).  One
 implementation, used by the solver (``State.body_stresslet``) and by
-:func:`sd.observables.body_stresslet`.
+:func:`sd.runs.observables.body_stresslet`.
 """
 
 from __future__ import annotations
