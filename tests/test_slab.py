@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 
 from reference import two_walls
-from sd.farfield import slab
+from sd.farfield import slab, slab_derivation
 
 SIX_PI = 6.0 * math.pi
 
 #: r(s) for H = 1 from mpmath (60 digits, Gauss-Legendre on [0, 1, 5, 20, 60, 150]) applied to
-#: the raw sympy expressions of ``slab.derive_symbolic`` (not to the hand-simplified numpy
-#: forms); the slow test below recomputes them.
+#: the raw sympy expressions of ``slab_derivation.derive_symbolic`` (not to the hand-simplified
+#: numpy forms); the slow test below recomputes them.
 MPMATH_R = {
     0.5: (0.0128256512614764, 0.0847162443422829),
     0.25: (0.0206635515249122, 0.0763518745830789),
@@ -35,7 +35,7 @@ def test_single_wall_machinery_reproduces_blake(h: float) -> None:
     Tolerance 1e-10: quad at epsrel 1e-13 and a 2x2 solve per k; anything wrong in the
     transforms, the BCs or the angular average changes these at O(1).
     """
-    par, perp = slab.single_wall_self_quad(h)
+    par, perp = slab_derivation.single_wall_self_quad(h)
     assert par * SIX_PI * h == pytest.approx(-9.0 / 16.0, abs=1e-10)
     assert perp * SIX_PI * h == pytest.approx(-9.0 / 8.0, abs=1e-10)
 
@@ -52,9 +52,9 @@ def test_closed_form_matches_numerical_bvp(H: float) -> None:
         k = q / H
         for s in (0.02, 0.3, 0.5, 0.77):
             y0 = s * H
-            both = slab.reflected_transform(k, y0, y0, H, "both")
-            lo = slab.reflected_transform(k, y0, y0, H, "lower")
-            up = slab.reflected_transform(k, y0, y0, H, "upper")
+            both = slab_derivation.reflected_transform(k, y0, y0, H, "both")
+            lo = slab_derivation.reflected_transform(k, y0, y0, H, "lower")
+            up = slab_derivation.reflected_transform(k, y0, y0, H, "upper")
             res = {c: k * (both[c] - lo[c] - up[c]) for c in ("LL", "yy", "TT")}
             size = max(abs(k * both[c]) + abs(k * lo[c]) + abs(k * up[c])
                        for c in ("LL", "yy", "TT"))
@@ -89,7 +89,7 @@ def test_regression_against_mpmath_values() -> None:
     """Table and direct quadrature == 60-digit mpmath values (1e-12 relative: double rounding)."""
     for s, (rp, rn) in MPMATH_R.items():
         tp, tn = slab.self_residual(s, 1.0)
-        qp, qn = slab.self_residual_quad(s, 1.0)
+        qp, qn = slab_derivation.self_residual_quad(s, 1.0)
         for val, ref in ((tp, rp), (qp, rp), (tn, rn), (qn, rn)):
             assert val == pytest.approx(ref, rel=1e-12)
 
@@ -124,7 +124,7 @@ def test_wall_limit_is_minus_the_far_image() -> None:
     """
     H = 5.5
     bp, bn = blake_self(H)
-    for fn in (slab.self_residual, slab.self_residual_quad):
+    for fn in (slab.self_residual, slab_derivation.self_residual_quad):
         rp, rn = fn(0.0, H)
         assert rp == pytest.approx(-bp, rel=1e-12)
         assert rn == pytest.approx(-bn, rel=1e-12)
@@ -137,8 +137,8 @@ def test_symmetry_and_scaling() -> None:
     """r(y) = r(H - y) (direct quadrature, 1e-12) and r(λy, λH) = r(y, H)/λ (table, 1e-13)."""
     H = 7.0
     for y in (0.4, 1.9, 3.1):
-        a = slab.self_residual_quad(y, H)
-        b = slab.self_residual_quad(H - y, H)
+        a = slab_derivation.self_residual_quad(y, H)
+        b = slab_derivation.self_residual_quad(H - y, H)
         assert a[0] == pytest.approx(b[0], rel=1e-12)
         assert a[1] == pytest.approx(b[1], rel=1e-12)
     y = np.linspace(0.0, H, 9)
@@ -160,7 +160,7 @@ def test_table_matches_direct_quadrature() -> None:
     y = rng.uniform(0.0, 1.0, 10) * H
     tp, tn = slab.self_residual(y, H)
     for i in range(10):
-        qp, qn = slab.self_residual_quad(y[i], H[i])
+        qp, qn = slab_derivation.self_residual_quad(y[i], H[i])
         assert tp[i] == pytest.approx(qp, rel=1e-10)
         assert tn[i] == pytest.approx(qn, rel=1e-10)
 
@@ -203,7 +203,7 @@ def test_mpmath_values_from_sympy_derivation() -> None:
     """Recompute MPMATH_R from the sympy derivation (about 15 s; run with -m slow)."""
     mp = pytest.importorskip("mpmath")
     sp = pytest.importorskip("sympy")
-    expr = slab.derive_symbolic()
+    expr = slab_derivation.derive_symbolic()
     q, s = sp.symbols("q s", positive=True)
     mp.mp.dps = 60
     f_par = sp.lambdify((q, s), (expr["LL"] + expr["TT"]) / (4 * sp.pi), "mpmath")
@@ -227,9 +227,9 @@ def test_pair_closed_form_matches_numerical_bvp() -> None:
     for u, s in ((0.2, 0.7), (0.9, 0.1), (0.5, 0.45), (0.0, 1.0)):
         for q in (0.5, 1.3, 4.0):
             gc = slab._pair_closed(np.array(q), np.array(u), np.array(s))
-            both = slab.reflected_transform(q, u, s, 1.0, "both")
-            lo = slab.reflected_transform(q, u, s, 1.0, "lower")
-            up = slab.reflected_transform(q, u, s, 1.0, "upper")
+            both = slab_derivation.reflected_transform(q, u, s, 1.0, "both")
+            lo = slab_derivation.reflected_transform(q, u, s, 1.0, "lower")
+            up = slab_derivation.reflected_transform(q, u, s, 1.0, "upper")
             size = max(abs(q * w[c]) for w in (both, lo, up) for c in both)
             for c in ("LL", "yy", "TT"):
                 assert abs(gc[c] - q * (both[c] - lo[c] - up[c]).real) < 1e-12 * size
@@ -275,7 +275,7 @@ def test_blake_hankel_route_matches_real_space_blake(dx: float, dz: float, y1: f
     """
     from reference import blake as ref_blake
 
-    M = slab.blake_pair_fourier(dx, dz, y1, y2)
+    M = slab_derivation.blake_pair_fourier(dx, dz, y1, y2)
     G = ref_blake.green_function_numeric(np.array([dx, y1, dz]), np.array([0.0, y2, 0.0]))
     assert np.max(np.abs(M - G)) < 1e-12 * np.max(np.abs(G))
 
@@ -370,4 +370,4 @@ def test_pair_far_field() -> None:
 def test_pair_table_is_what_sympy_derives() -> None:
     """The coded _PAIR_TERMS equal a fresh sympy derivation (about 20 s; run with -m slow)."""
     pytest.importorskip("sympy")
-    assert slab.pair_terms_symbolic() == slab._PAIR_TERMS
+    assert slab_derivation.pair_terms_symbolic() == slab._PAIR_TERMS
