@@ -6,7 +6,8 @@ shipped 3-D BEM table ``reference/data/bem_chains.json`` (``reference.bem.tables
 different formulation, mesh and quadrature).  Every tolerance is the reference's stated
 accuracy or a measured convergence error of ``sd.bodies.exact_body``
 (docs/exact_body_notes.md), never the size of the difference it tests.  Fast tests use
-low resolutions (the method converges spectrally: levels 2, 4 and 8 agree to ~1e-10 for N = 2, 8 at s = 2 and 2.05).
+low resolutions (the method converges spectrally: levels 2, 4 and 8 agree to ~1e-10 for
+N = 2, 8 at s = 2 and 2.05).
 """
 
 from __future__ import annotations
