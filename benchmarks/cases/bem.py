@@ -29,11 +29,16 @@ _EXTRAP = ("Richardson extrapolation over three mesh levels (h ∝ 2^(-ℓ/2)) w
            "observed order; ")
 
 
-def _sd_omega(n: int, spacing: float, theta: float, lubrication: bool) -> float:
+def _sd_omega(n: int, spacing: float, theta: float, lubrication: bool,
+              body_correction: str = "none") -> float:
+    """Ω of the free chain in SD.  ``body_correction="none"``: plain pairwise SD — what
+    these cases measure against the BEM (the one-body correction, which makes the isolated
+    chain exact, is checked in ``body_correction_bem``)."""
     import sd
 
     system = sd.System(fibers=[sd.Fiber(n_spheres=n, center=(0.0, 0.0), angle=theta,
-                                        spacing=spacing)], flow=sd.SimpleShear(rate=1.0))
+                                        spacing=spacing)], flow=sd.SimpleShear(rate=1.0),
+                       body_correction=body_correction)
     return float(sd.solve(system, lubrication=lubrication).fiber_omega[0])
 
 

@@ -165,14 +165,16 @@ def chain_model(row: dict[str, Any], tab: bem_tables.Tables) -> dict[str, Any]:
             "+ the BEM allowance of both rows (N − 2 times that of N = 3)"}
 
 
-_SD_CACHE: dict[tuple[int, float], tuple[float, float]] = {}
+_SD_CACHE: dict[tuple[int, float, str], tuple[float, float]] = {}
 
 
-def sd_free(n: int, s: float) -> tuple[float, float]:
-    """SD lubricated Ω(0), Ω(π/2) of the free chain (as ``bem_sd_chains`` computes them)."""
-    key = (n, round(s, 9))
+def sd_free(n: int, s: float, body_correction: str = "none") -> tuple[float, float]:
+    """SD lubricated Ω(0), Ω(π/2) of the free chain (as ``bem_sd_chains`` computes them;
+    ``body_correction`` as :class:`sd.System`'s, default plain pairwise SD)."""
+    key = (n, round(s, 9), body_correction)
     if key not in _SD_CACHE:
-        _SD_CACHE[key] = (_sd_omega(n, s, 0.0, True), _sd_omega(n, s, 0.5 * PI, True))
+        _SD_CACHE[key] = (_sd_omega(n, s, 0.0, True, body_correction),
+                          _sd_omega(n, s, 0.5 * PI, True, body_correction))
     return _SD_CACHE[key]
 
 
@@ -190,7 +192,8 @@ def _band_metric(name: str, err: float, centre: float, half: float, reason: str)
 @register(
     "bem_sd_chains_table",
     suite="quick",
-    solver="sd.solve (lubricated) for free rigid chains in unbounded shear",
+    solver="sd.solve (lubricated, pairwise: body_correction='none') for free rigid chains "
+    "in unbounded shear",
     reference="shipped BEM table reference/data/bem_chains.json (reference.bem, "
     "mesh-extrapolated; provenance in the file); exact doublet (reference.two_sphere)",
     description="SD against BEM: Ω(0), Ω(π/2) and the period of chains N = 2 … 8 at the "
@@ -319,19 +322,22 @@ def plane_fiber_bem_table(ctx: RunContext) -> CaseResult:
         n, s, l2l, th = int(row["N"]), float(row["s"]), float(row["L2l"]), float(row["theta"])
         lab = f"N={n} L/2l={l2l:g} θ={math.degrees(th):.0f}°"
         om_b, v_b = float(row["omega"]["value"]), float(row["V"]["value"])
-        om_sd, v_sd = _omega_v(w, n, float(row["height"]), th, s)
+        om_sd, v_sd = _omega_v(w, n, float(row["height"]), th, s, "exact")
+        om_pair, _ = _omega_v(w, n, float(row["height"]), th, s, "none")
         free_b = _free_omega(tab, n, s, th)
-        free_sd = -0.5 if abs(th - 0.25 * PI) < 1e-9 else sd_free(n, s)[0 if th < 0.1 else 1]
+        free_sd = (-0.5 if abs(th - 0.25 * PI) < 1e-9
+                   else sd_free(n, s, "exact")[0 if th < 0.1 else 1])
         a_om = BEM_FACTOR * _rel(row["omega"]) + BEM_FLOOR
-        direct_reason = (f"smooth-plane SD within {PLANE_BOUND:.1%} of BEM near a wall (issue "
-                         "16; measured 0.25 % before) + the BEM allowance: for N = 2 SD is "
-                         "exact in free space, so the whole difference is the wall model's")
-        free_err = (f"{free_sd / free_b - 1.0:+.2%}" if free_b is not None else "not shipped")
         metrics.append(Metric(
-            f"Ω ({lab})", om_sd, om_b, PLANE_BOUND + a_om if n == 2 else None,
-            reason=direct_reason if n == 2 else "information: includes the free chain's "
-            "lubrication over-count (bem_sd_chains_table; the free chain's SD/BEM − 1 at this "
-            f"θ is {free_err}); the wall model is checked on the wall effect below"))
+            f"Ω ({lab})", om_sd, om_b, PLANE_BOUND + a_om,
+            reason=f"smooth-plane SD within {PLANE_BOUND:.1%} of BEM near a wall (issue 16) + "
+            "the BEM allowance: with the one-body correction the free chain is exact "
+            "(body_correction_bem; for N = 2 SD is exact anyway), so the whole difference is "
+            "the wall model's"))
+        metrics.append(Metric(
+            f"Ω pairwise SD, no body correction ({lab})", om_pair, om_b, None,
+            reason="information (the 'SD pairwise' column): includes the free chain's "
+            "lubrication over-count for N ≥ 3 (bem_sd_chains_table)"))
         if free_b is not None:
             r_b, r_sd = om_b / free_b, om_sd / free_sd
             a_free = 0.0 if abs(th - 0.25 * PI) < 1e-9 else bem_allowance(
@@ -340,8 +346,8 @@ def plane_fiber_bem_table(ctx: RunContext) -> CaseResult:
                 f"wall effect Ω_plane/Ω_free ({lab})", r_sd, r_b, PLANE_BOUND + a_om + a_free,
                 reason=f"the wall's effect on Ω, SD vs BEM, within {PLANE_BOUND:.1%} (issue 16 "
                 "near-wall bound) + the BEM allowances of the plane and free rows; dividing "
-                "by the same chain in free space removes the chain's own lubrication error "
-                "(the same pair sum in both), leaving the RPB + sphere-plane wall model"))
+                "by the same chain in free space (both with the one-body correction) "
+                "isolates the RPB + sphere-plane wall model"))
         if abs(math.sin(2.0 * th)) > 1e-9:
             # V = 0 by symmetry at θ = 0, π/2 (BEM: mesh asymmetry ~1e-5); checked where not
             half = 0.5 * ((n - 1) * s + 2.0)

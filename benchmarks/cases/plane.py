@@ -270,9 +270,10 @@ def plane_spd(ctx: RunContext) -> CaseResult:
                       data={"lam_m": lam_m, "lam_r": lam_r})
 
 
-def _omega_v(walls: Any, n: int, yc: float, th: float, spacing: float = 2.0
-             ) -> tuple[float, float]:
-    st = sd.solve(sd.System(fibers=[sd.Fiber(n, (0.0, yc), th, spacing=spacing)], walls=walls))
+def _omega_v(walls: Any, n: int, yc: float, th: float, spacing: float = 2.0,
+             body_correction: str | None = None) -> tuple[float, float]:
+    st = sd.solve(sd.System(fibers=[sd.Fiber(n, (0.0, yc), th, spacing=spacing)], walls=walls),
+                  body_correction=body_correction)
     return float(st.fiber_omega[0]), float(st.fiber_velocity[0, 1])
 
 

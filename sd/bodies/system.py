@@ -19,6 +19,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from sd.bodies.body_correction import BODY_CORRECTIONS, DEFAULT_BODY_CORRECTION
 from sd.boundaries.walls import PlaneWall, Walls
 from sd.dynamics.forces import Repulsion, body_loads, repulsion_forces
 from sd.nearfield.lubrication import DEFAULT_CUTOFF, DEFAULT_FLOOR
@@ -227,6 +228,12 @@ class System:
     ``repulsion``: the paper's inter-particle force (eq 7, :class:`sd.Repulsion`),
     added to the body loads at every configuration.
 
+    ``body_correction``: how a rigid fiber's own near field is treated
+    (:mod:`sd.bodies.body_correction`): ``"exact"`` (default) adds to each fiber its exact
+    isolated resistance minus SD's, so an isolated fiber is exact; ``"none"`` is plain
+    pairwise SD; ``"no_intra"`` drops the lubrication between spheres of one body;
+    ``"nearest"`` keeps it only between adjacent spheres.
+
     ``walls``: the paper's wall cell (:class:`sd.Walls`); excludes ``box`` and ``flow``
     (the walls drive the flow) and allows a cell without bodies.
 
@@ -246,6 +253,7 @@ class System:
     lubrication_floor: float = DEFAULT_FLOOR
     ewald_tolerance: float = 1e-6
     repulsion: Repulsion | None = None
+    body_correction: str = DEFAULT_BODY_CORRECTION
 
     def __post_init__(self) -> None:
         setf = object.__setattr__
@@ -271,7 +279,9 @@ class System:
             if self.box is not None:
                 raise ValueError("System.walls and System.box exclude each other: the walls "
                                  "define their own periodic cell (Walls.length, depth)")
-            if self.flow is not None:
+            # (a zero shear is what this method sets itself, so dataclasses.replace works)
+            if self.flow is not None and not (isinstance(self.flow, SimpleShear)
+                                              and self.flow.rate == 0.0):
                 raise ValueError("System.flow must be left unset with walls: the walls drive "
                                  "the flow (gamma_dot = 2 Walls.speed / Walls.gap, or "
                                  "PlaneWall.shear_rate)")
@@ -308,6 +318,9 @@ class System:
         if not 0.0 < tol <= 1e-2:
             raise ValueError(f"System.ewald_tolerance must be in (0, 1e-2], got {tol!r}")
         setf(self, "ewald_tolerance", tol)
+        if self.body_correction not in BODY_CORRECTIONS:
+            raise ValueError(f"System.body_correction must be one of {BODY_CORRECTIONS} "
+                             f"(sd.bodies.body_correction), got {self.body_correction!r}")
         # the one boundary model these fields describe (sd.boundaries): it checks the bodies
         # fit its cell, and answers the solver's questions about the walls, box or shear
         from sd.boundaries import resolve

@@ -96,6 +96,9 @@ class SolveContext:
     q: np.ndarray | None = None
     P: np.ndarray | sps.csr_matrix | None = None
     stress_xy: float = 0.0
+    #: the one-body corrections' multipoles on the fluid (sd.bodies.body_correction), or None:
+    #: (centroids (m, 3), force and torque rows (m, nk), stresslet rows (m, ·) in BASIS)
+    body_multipoles: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
     extra: dict = field(default_factory=dict)
 
 
@@ -173,6 +176,13 @@ class Boundary:
         full[3 * n : 6 * n] = np.tile(flow.omega, n)
         full[6 * n :] = np.tile(np.einsum("mij,ij->m", BASIS, flow.strain), n)
         return full
+
+    def undisturbed_flow(self, x: np.ndarray) -> np.ndarray:
+        """The flow at the points ``x`` (n, 3) without the bodies, in the layout of
+        :meth:`ambient`: what a body's one-body correction acts relative to
+        (:mod:`sd.bodies.body_correction`).  The ambient flow unless the model's flow is
+        driven otherwise (the paper's walls)."""
+        return self.ambient(x)
 
     def ambient_velocity(self, x: np.ndarray) -> np.ndarray:
         """u∞ at the points ``x`` (n, 3)."""

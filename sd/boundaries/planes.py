@@ -307,8 +307,16 @@ class Planes(Boundary):
         x, f = ctx.x, ctx.f
         n = x.shape[0]
         rows = sphere_rows(n, np.arange(n))
-        F = f[rows[:, :2]]
-        force = plane_wall_force(pw, x[:, 1], F, f[rows[:, 2]], f[rows[:, 5]])
+        y, F, T_z, s3 = x[:, 1], f[rows[:, :2]], f[rows[:, 2]], f[rows[:, 5]]
+        if ctx.body_multipoles is not None:
+            # the one-body corrections exert their force, torque and stresslet on the fluid
+            # at the bodies' centroids: the same reciprocal identity counts them there
+            X, kin, strain = ctx.body_multipoles
+            y = np.concatenate([y, X[:, 1]])
+            F = np.vstack([F, kin[:, :2]])
+            T_z = np.concatenate([T_z, kin[:, 2]])
+            s3 = np.concatenate([s3, strain[:, 2]])
+        force = plane_wall_force(pw, y, F, T_z, s3)
         state.wall_force = force
         state.wall_torque = np.full(2, np.nan)
         state.wall_positions = np.zeros((0, 3))

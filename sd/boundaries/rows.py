@@ -42,6 +42,7 @@ from sd.boundaries.walls import (
 )
 from sd.dynamics.assembly import apply_pair_blocks, sphere_rows
 from sd.dynamics.linalg import blas_threads, spd_factor_solve
+from sd.farfield.mobility import BASIS
 
 if TYPE_CHECKING:
     from sd.bodies.system import Fiber, SimpleShear, Sphere, System
@@ -153,6 +154,24 @@ def _near_wall_reaction(terms: WallTerms, v: np.ndarray, x: np.ndarray,
     return out
 
 
+def _correction_reaction(multipoles: tuple[np.ndarray, np.ndarray, np.ndarray],
+                         H: float) -> np.ndarray:
+    """(2, 3) force on each wall from the one-body corrections' force, torque and stresslet
+    on the fluid (:mod:`sd.bodies.body_correction`), which the wall rows do not see through
+    M∞: passed on by the reciprocal identity of two smooth planes
+    (:mod:`sd.boundaries.planes`; the x force exactly for planes, the y force split in the
+    same proportions (1 − y/H, y/H); no torque)."""
+    X, kin, strain = multipoles
+    y = X[:, 1]
+    e3 = 1.0 / (math.sqrt(2.0) * H)
+    out = np.zeros((2, 3))
+    out[0, 0] = np.sum(kin[:, 0] * (1.0 - y / H) + kin[:, 2] / (2.0 * H) - strain[:, 2] * e3)
+    out[1, 0] = np.sum(kin[:, 0] * (y / H) - kin[:, 2] / (2.0 * H) + strain[:, 2] * e3)
+    out[0, 1] = np.sum(kin[:, 1] * (1.0 - y / H))
+    out[1, 1] = np.sum(kin[:, 1] * (y / H))
+    return out
+
+
 @lru_cache(maxsize=256)
 def _empty_cell(walls: Walls, offset: float, tol: float) -> tuple[float, tuple[float, float]]:
     """(σ_xy, wall torques) of the particle-free cell, upper row shifted by ``offset``."""
@@ -248,6 +267,16 @@ class RowCell(Boundary):
                           centers=np.array([[x_ref, -1.0], [x_ref, walls.gap + 1.0]]),
                           velocity=walls.wall_velocities())
 
+    def undisturbed_flow(self, x: np.ndarray) -> np.ndarray:
+        """The nominal Couette flow between the walls (u = U(2y/H − 1), γ̇ = 2U/H)."""
+        n = x.shape[0]
+        shear = type(self.shear)(self.walls.shear_rate)
+        full = np.zeros(11 * n)
+        full[: 3 * n : 3] = self.walls.couette(x[:, 1])
+        full[3 * n : 6 * n] = np.tile(shear.omega, n)
+        full[6 * n :] = np.tile(np.einsum("mij,ij->m", BASIS, shear.strain), n)
+        return full
+
     def mobility(self, x: np.ndarray, components: np.ndarray, monolayer: bool,
                  t: float) -> np.ndarray:
         """The Ewald sum in the cell (mobile and wall spheres)."""
@@ -286,6 +315,8 @@ class RowCell(Boundary):
             # them is passed on to its wall (moment about the wall's reference point)
             v = np.asarray(ctx.P @ ctx.q).ravel() + ctx.w
             on_wall += _near_wall_reaction(ctx.near, v, ctx.x, ctx.centers[nb:])
+        if ctx.body_multipoles is not None:
+            on_wall += _correction_reaction(ctx.body_multipoles, walls.gap)
         state.wall_force = on_wall[:, :2].copy()
         state.wall_torque = on_wall[:, 2].copy()
         state.wall_positions = ctx.prescribed.x

@@ -20,6 +20,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sps
 
+from sd.bodies.body_correction import BodyTerms, body_terms, keep_pairs
 from sd.bodies.rigid import active_index, component_index, constraint_matrix
 from sd.bodies.stresslet import body_moment
 from sd.bodies.system import System, as_bool
@@ -75,6 +76,10 @@ def lubrication_terms(
         min_gap=system.lubrication_floor,
         **system.boundary.pair_rules(t),
     )
+    # the body-correction modes that drop pairs inside a body (sd.bodies.body_correction)
+    keep = keep_pairs(system.body_correction, pairs, system.body_of_sphere)
+    if keep is not None:
+        pairs, blocks = pairs[keep], blocks[keep]
     return pair_locations(pairs, n, where), blocks
 
 
@@ -87,8 +92,10 @@ def _schur_route(
     loc: np.ndarray,
     blocks: np.ndarray | None,
     f_c: np.ndarray,
+    bt: BodyTerms | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Body velocities q and forces f = R(Pq + w) + f_c through the Schur complement of M∞.
+    """Body velocities q and forces f = R(Pq + w) + f_c through the Schur complement of M∞
+    (``bt``: the bodies' one-body corrections, :func:`_body_solve`).
 
     With M = [[Mkk, Mke], [Mek, Mee]] (kinematic, strain rows), Z = Mee⁻¹ Mek and
     S = Mkk − Mke Z, the kinematic block of M⁻¹ is S⁻¹; the strain rows of f follow
@@ -116,7 +123,7 @@ def _schur_route(
     Rw_k += f_c[:nk]
     RPk = np.asarray((Pk.T @ Rkk).T)  # Rkk symmetric
     A = np.asarray(Pk.T @ RPk)
-    q = spd_solve(0.5 * (A + A.T), F_ext - Pk.T @ Rw_k)
+    q = _body_solve(0.5 * (A + A.T), F_ext - Pk.T @ Rw_k, bt)
     v = np.asarray(P @ q).ravel() + w
     # far-field forces f_ff = M⁻¹ v from the Schur pieces, then the lubrication part
     f_k = Rkk_ff @ (v[:nk] - Z.T @ v[nk:])
@@ -125,6 +132,15 @@ def _schur_route(
     if L is not None:
         f += L @ v
     return q, f + f_c
+
+
+def _body_solve(A: np.ndarray, rhs: np.ndarray, bt: BodyTerms | None) -> np.ndarray:
+    """q from the body balance A q = rhs, with the one-body corrections ΔK q + Δb of
+    ``bt`` added to it (:mod:`sd.bodies.body_correction`)."""
+    if bt is None:
+        return spd_solve(A, rhs)
+    dK, db = bt.matrix_and_rhs(A.shape[0])
+    return spd_solve(A + dK, rhs - db)
 
 
 def _lubrication_sparse(loc: np.ndarray, blocks: np.ndarray, size: int) -> sps.csr_matrix:
@@ -212,6 +228,8 @@ def solve_at(
     nb = system.n_bodies
     mono = system.monolayer
     bnd = system.boundary
+    # the fibers' one-body corrections (sd.bodies.body_correction), added at body level
+    bt = body_terms(system, x, centers, body, lubrication)
     pres = bnd.prescribed(centers, t)
     if pres is not None:
         x = np.vstack([x, pres.x])
@@ -269,11 +287,11 @@ def solve_at(
         inv[perm] = np.arange(na)
         loc_p = np.where(loc >= 0, inv[np.maximum(loc, 0)], -1) if len(loc) else loc
         q, f_p = _schur_route(M[np.ix_(perm, perm)], keep.size, P[perm], w[perm], F_ext,
-                              loc_p, blocks, f_c[perm])
+                              loc_p, blocks, f_c[perm], bt)
         f = np.empty(na)
         f[perm] = f_p
     elif route == "schur":
-        q, f = _schur_route(M, nk, P, w, F_ext, loc, blocks, f_c)
+        q, f = _schur_route(M, nk, P, w, F_ext, loc, blocks, f_c, bt)
     else:
         if route == "factor":
             rhs_mat = np.column_stack([P if small else P.toarray(), w])
@@ -291,7 +309,7 @@ def solve_at(
             Y = np.column_stack([np.asarray((P.T @ R).T), R @ w])  # R symmetric
         YP, Yw = Y[:, :k], Y[:, k] + f_c
         A = np.asarray(P.T @ YP)
-        q = spd_solve(0.5 * (A + A.T), F_ext - P.T @ Yw) if k else np.zeros(0)
+        q = _body_solve(0.5 * (A + A.T), F_ext - P.T @ Yw, bt) if k else np.zeros(0)
         # forces/stresslets exerted on the fluid; the stresslet on the particles is minus that
         f = YP @ q + Yw
     f_e = f[nk:]
@@ -314,6 +332,8 @@ def solve_at(
     c3[:, :2] = centers[:nb, :2]
     d = x[:n_m] - c3[body[:n_m]]
     body_s = body_moment(stresslet[:n_m], d, f_on, body[:n_m], nb)
+    if bt is not None:
+        body_s[bt.bodies] += bt.stresslets(q)
     nf = len(system.fibers)
     # kinematic rows: [U of every sphere (2 or 3 each) | Ω of every sphere (Ωz, or 3)]
     du, dw = (2, 1) if mono else (3, 3)
@@ -336,6 +356,8 @@ def solve_at(
     # the bodies' particle stress Σ_b [S_b − x_b F_b^P]_xy (stresslets with the force
     # dipole of a fiber's spheres, and the repulsion's), for the models' stress theorems
     ctx.f, ctx.q, ctx.P = f, q, P
+    if bt is not None:
+        ctx.body_multipoles = (bt.centers, *bt.on_fluid(q))
     ctx.stress_xy = float(body_s[:, 0, 1].sum()) + _repulsion_stress_xy(
         x[:n_m], body[:n_m], centers[:nb], repulsion)
     bnd.observe(ctx, state)
@@ -361,13 +383,20 @@ def _repulsion_stress_xy(x: np.ndarray, body: np.ndarray, centers: np.ndarray,
     return float(0.5 * np.sum(d[:, 0] * F[:, 1] + d[:, 1] * F[:, 0]) - 0.5 * (W[0, 1] + W[1, 0]))
 
 
-def solve(system: System, lubrication: bool = True) -> State:
+def solve(system: System, lubrication: bool = True, body_correction: str | None = None
+          ) -> State:
     """Instantaneous rigid-body velocities of every fiber and free sphere.
 
     ``lubrication=True`` (default) adds the exact two-sphere near-field correction
     (R2B − R2B∞) to the far-field resistance; ``False`` is the far-field FTS model.
+    ``body_correction`` overrides ``System.body_correction`` (:mod:`sd.bodies.body_correction`:
+    ``"exact"``, ``"none"``, ``"no_intra"``, ``"nearest"``).
     """
     if not isinstance(system, System):
         raise ValueError(f"system must be an sd.System, got {type(system).__name__}")
     lubrication = as_bool("lubrication", lubrication)
+    if body_correction is not None and body_correction != system.body_correction:
+        from dataclasses import replace
+
+        system = replace(system, body_correction=body_correction)
     return solve_configuration(system, system.body_centers(), system.body_angles(), lubrication)

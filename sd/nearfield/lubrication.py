@@ -70,6 +70,7 @@ __all__ = [
     "scalars_from_pair_matrix",
     "lubrication_pairs",
     "lubrication_correction",
+    "global_indices",
     "far_table_interpolation_error",
     "mixed_mobility",
     "mobility_scalars",
@@ -521,7 +522,7 @@ def lubrication_correction(
     if sparse:
         import scipy.sparse as sps
 
-        loc = _global_indices(pairs, n)  # (npairs, 22)
+        loc = global_indices(pairs, n)  # (npairs, 22)
         rows = np.repeat(loc, 22, axis=1).ravel()
         cols = np.tile(loc, (1, 22)).ravel()
         return sps.csr_matrix((blocks.ravel(), (rows, cols)), shape=(11 * n, 11 * n))
@@ -531,7 +532,9 @@ def lubrication_correction(
     return L
 
 
-def _global_indices(pairs: np.ndarray, n: int) -> np.ndarray:
+def global_indices(pairs: np.ndarray, n: int) -> np.ndarray:
+    """(npairs, 22) rows of each pair's [F1, F2, T1, T2, S1, S2] entries in the full 11 n
+    grand layout (CONVENTIONS.md)."""
     a = pairs[:, 0:1]
     b = pairs[:, 1:2]
     i3 = np.arange(3)[None, :]

@@ -31,6 +31,8 @@ Schema (every table and key optional unless marked *required*; defaults in brack
     [solver]
     lubrication = true             #   near-field lubrication on/off
     lubrication_cutoff = 4.5, lubrication_floor = 1e-6, min_gap = 0.0, ewald_tolerance = 1e-6
+    body_correction = "exact"      #   "exact" | "none" | "no_intra" | "nearest" (a fiber's own
+                                   #   near field, sd.bodies.body_correction)
     [time]                         # *required*
     t_end = 10.0                   #   *required*, > 0 (units 1/gamma_dot)
     dt = 0.1                       #   *required*, 0 < dt <= t_end
@@ -70,6 +72,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from sd.bodies.body_correction import BODY_CORRECTIONS, DEFAULT_BODY_CORRECTION
+
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover - exercised on Python 3.10 only
@@ -100,6 +104,8 @@ _METHODS = ("rk4", "ab2", "euler")
 # copies of sd.dynamics.penalty's RIGIDITY, TORQUES and PAPER_METHODS (tests/test_penalty.py checks
 # they agree), so that the schema reads without importing the solver
 _RIGIDITY = ("exact", "paper")
+#: System.body_correction
+_BODY_CORRECTIONS = BODY_CORRECTIONS
 _TORQUES = ("hold", "drag", "internal", "none")
 _PAPER_METHODS = ("euler", "rk4")
 
@@ -244,6 +250,8 @@ class SolverConfig:
     lubrication_floor: float = field(default=1e-6, metadata=_c(gt=0.0, lt=1.0))
     min_gap: float = field(default=0.0, metadata=_c(ge=0.0))
     ewald_tolerance: float = field(default=1e-6, metadata=_c(gt=0.0, le=1e-2))
+    body_correction: str = field(default=DEFAULT_BODY_CORRECTION,
+                                 metadata=_c(choices=_BODY_CORRECTIONS))
 
 
 @dataclass(frozen=True)
@@ -390,6 +398,7 @@ class RunConfig:
             "lubrication_floor": self.solver.lubrication_floor,
             "min_gap": self.solver.min_gap,
             "ewald_tolerance": self.solver.ewald_tolerance,
+            "body_correction": self.solver.body_correction,
             "repulsion": None if self.repulsion is None else self.repulsion.build(),
         }
         walls = None if self.walls is None else self.walls.build()
