@@ -271,19 +271,22 @@ def plane_spd(ctx: RunContext) -> CaseResult:
 
 
 def _omega_v(walls: Any, n: int, yc: float, th: float, spacing: float = 2.0,
-             body_correction: str | None = None) -> tuple[float, float]:
-    st = sd.solve(sd.System(fibers=[sd.Fiber(n, (0.0, yc), th, spacing=spacing)], walls=walls),
+             body_correction: str | None = None, x0: float = 0.0) -> tuple[float, float]:
+    st = sd.solve(sd.System(fibers=[sd.Fiber(n, (x0, yc), th, spacing=spacing)], walls=walls),
                   body_correction=body_correction)
     return float(st.fiber_omega[0]), float(st.fiber_velocity[0, 1])
 
 
-def fixed_height_period(walls: Any, n: int, yc: float, n_theta: int = 25) -> dict[str, Any]:
+def fixed_height_period(walls: Any, n: int, yc: float, n_theta: int = 25,
+                        body_correction: str | None = None, x0: float = 0.0
+                        ) -> dict[str, Any]:
     """Period ∫dθ/|Ω(θ)| of the fiber held at height yc (Ω(θ) on [0, π], fore-aft
-    symmetric), and V(θ) of its centroid."""
+    symmetric), and V(θ) of its centroid (``body_correction``: System's default if None)."""
     from scipy.integrate import trapezoid
 
     th = np.linspace(0.0, math.pi, n_theta)
-    om, v = np.array([_omega_v(walls, n, yc, t) for t in th]).T
+    om, v = np.array([_omega_v(walls, n, yc, t, body_correction=body_correction, x0=x0)
+                      for t in th]).T
     T = 2.0 * trapezoid(1.0 / np.abs(om), th)
     return {"theta": th.tolist(), "omega": om.tolist(), "v": v.tolist(), "T": float(T)}
 

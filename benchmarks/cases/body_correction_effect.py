@@ -1,0 +1,105 @@
+r"""What the one-body correction changes in the paper's fiber results: "SD pairwise"
+(``body_correction="none"``, the model before) beside "SD + exact body" (``"exact"``, the
+default) — a study (tables and figures; the correction itself is checked against the BEM in
+``body_correction_bem``).
+
+* The Jeffery table: the period of free touching chains a_r = 2 … 8 in unbounded shear
+  (paper Fig 3's far-field limit) and the equivalent aspect ratio r_e = period-inverted
+  Jeffery, beside Harris–Pitman's r_e = 1.14 a_r^0.844 (the paper's reference).
+* Near a wall: the period of a chain held at centroid height y_c = (L/2l)·2l, ∫dθ/|Ω(θ)|
+  over θ ∈ [0, π] (paper Fig 4's quantity at fixed height), next to one smooth plane
+  (``sd.PlaneWall``) and in the paper's row cell (``sd.Walls``, H = 40), a_r = 2, 4, 8.
+* The intrinsic viscosity of a dilute monolayer of free chains in unbounded shear: the
+  orbit average of the body stresslet S_xy over one Jeffery period, in units of 1 (so the
+  sphere's value is 20π/3 ≈ 20.94).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from scipy.integrate import trapezoid
+
+from benchmarks.cases.plane import fixed_height_period
+from benchmarks.registry import CaseResult, Metric, RunContext, register
+from reference import jeffery
+
+MODES = ("none", "exact")
+LABEL = {"none": "SD pairwise", "exact": "SD + exact body"}
+L2L = (0.75, 1.0, 2.5)
+
+
+def _free(n: int, mode: str, n_theta: int = 33) -> dict[str, float]:
+    """Period and orbit-averaged S_xy of the free touching chain in unbounded shear."""
+    import sd
+
+    th = np.linspace(0.0, math.pi, n_theta)
+    om, sxy = [], []
+    for t in th:
+        st = sd.solve(sd.System(fibers=[sd.Fiber(n, angle=float(t))],
+                                flow=sd.SimpleShear(1.0), body_correction=mode))
+        om.append(float(st.fiber_omega[0]))
+        sxy.append(float(st.body_stresslet[0][0, 1]))
+    om, sxy = np.array(om), np.array(sxy)
+    T = 2.0 * trapezoid(1.0 / np.abs(om), th)
+    # time average over the orbit: dt = dθ/|Ω|
+    s_mean = float(trapezoid(sxy / np.abs(om), th) / trapezoid(1.0 / np.abs(om), th))
+    return {"T": float(T), "S_xy": s_mean}
+
+
+def _r_e(T: float) -> float:
+    """Jeffery's r_e from the period γ̇T = 2π (r_e + 1/r_e) (r_e ≥ 1)."""
+    q = T / (2.0 * math.pi)
+    return 0.5 * (q + math.sqrt(q * q - 4.0))
+
+
+@register(
+    "body_correction_effect",
+    suite="standard",
+    study=True,
+    solver="sd.solve, body_correction = none (SD pairwise) and exact (SD + exact body)",
+    reference="none (a study: the correction is checked in body_correction_bem); "
+    "Harris–Pitman r_e = 1.14 a_r^0.844 shown beside",
+    description="Before/after tables of the paper's fiber results: the Jeffery table, "
+    "the near-wall period at fixed height (plane and rows), the dilute intrinsic viscosity.",
+)
+def body_correction_effect(ctx: RunContext) -> CaseResult:
+    """The three before/after tables (module docstring)."""
+    import sd
+
+    metrics: list[Metric] = []
+    jeff = []
+    ars = (2, 3, 4, 6, 8)
+    for n in ars:
+        rec: dict[str, Any] = {"a_r": n, "T_harris_pitman": jeffery.period(
+            jeffery.harris_pitman(n))}
+        for mode in MODES:
+            rec[mode] = _free(n, mode)
+            rec[mode]["r_e"] = _r_e(rec[mode]["T"])
+        jeff.append(rec)
+        metrics.append(Metric(f"a_r={n}: T exact body / T pairwise", rec["exact"]["T"],
+                              rec["none"]["T"], None,
+                              reason="information: the correction's effect on the period"))
+        ctx.progress(f"a_r={n}: T pairwise {rec['none']['T']:.3f}, exact body "
+                     f"{rec['exact']['T']:.3f}, Harris–Pitman {rec['T_harris_pitman']:.3f}")
+    near = []
+    cells = {"plane": sd.PlaneWall(1.0), "rows": sd.Walls(gap=40.0, speed=1.0)}
+    nth = 13 if ctx.suite != "full" else 25
+    for cell, walls in cells.items():
+        for n in (2, 4, 8):
+            for l2l in L2L:
+                yc = l2l * 2.0 * n
+                if cell == "rows" and yc > 0.5 * walls.gap:
+                    continue  # the lower half of the cell: one wall's effect
+                rec = {"cell": cell, "a_r": n, "L2l": l2l}
+                for mode in MODES:
+                    x0 = 0.0 if cell == "plane" else 0.5 * walls.length  # inside the cell
+                    rec[mode] = fixed_height_period(walls, n, yc, nth, mode, x0)["T"]
+                near.append(rec)
+                metrics.append(Metric(
+                    f"{cell} a_r={n} L/2l={l2l:g}: T exact body / T pairwise", rec["exact"],
+                    rec["none"], None, reason="information: the correction near a wall"))
+    return CaseResult(metrics=metrics, params={"modes": list(MODES), "n_theta_wall": nth},
+                      data={"jeffery": jeff, "near_wall": near})
