@@ -182,6 +182,27 @@ MUTATIONS: tuple[Mutation, ...] = (
              "state.viscosity_stresslet = 1.0 + 1.003 * ctx.stress_xy / (pw.gap * pw.area "
              "* pw.shear_rate)",
              "plane model: particle-stress viscosity eta_r - 1 x 1.003"),
+    # --- the one-body correction and the boundary interface ----------------------------
+    Mutation("body_correction_rotation_transpose", "sd/bodies/body_correction.py",
+             'T[6:, 6:] = np.einsum("mab,ac,ncd,bd->mn", BASIS, Q, BASIS, Q)',
+             'T[6:, 6:] = np.einsum("mab,ca,ncd,db->mn", BASIS, Q, BASIS, Q)',
+             "one-body correction: the strain block rotated by −θ instead of θ"),
+    Mutation("body_correction_drops_strain_drive", "sd/bodies/body_correction.py",
+             "db[c] += D[:nk, :nk] @ w[:nk] + D[:nk, nk:] @ w[nk:]",
+             "db[c] += D[:nk, :nk] @ w[:nk]",
+             "one-body correction: the ambient strain's force/torque on the body left out"),
+    Mutation("body_correction_stresslet_sign", "sd/bodies/body_correction.py",
+             'out[j] = -np.einsum("m,mij->ij", s_fluid, BASIS[comps])',
+             'out[j] = np.einsum("m,mij->ij", s_fluid, BASIS[comps])',
+             "one-body correction: its stresslet added with the fluid's sign"),
+    Mutation("boundary_ambient_rotation_sign", "sd/boundaries/base.py",
+             "full[3 * n : 6 * n] = np.tile(flow.omega, n)",
+             "full[3 * n : 6 * n] = np.tile(-flow.omega, n)",
+             "boundary interface: the ambient vorticity with the wrong sign"),
+    Mutation("rows_prescribed_reference", "sd/boundaries/rows.py",
+             "centers=np.array([[x_ref, -1.0], [x_ref, walls.gap + 1.0]]),",
+             "centers=np.array([[x_ref, 1.0], [x_ref, walls.gap - 1.0]]),",
+             "row cell: the walls' torque reference points moved onto the planes"),
     # --- Lees-Edwards, time integration, repulsion ------------------------------------
     Mutation("lees_edwards_offset_sign", "sd/boundaries/lees_edwards.py",
              "s = math.fmod(float(rate) * float(t) * float(ly), float(lx))",
@@ -312,6 +333,9 @@ FIRST_BY_FILE: dict[str, tuple[str, ...]] = {
     "sd/dynamics/forces.py": ("repulsion_pair_forces",),
     "sd/boundaries/lees_edwards.py": ("lees_edwards_supercell",),
     "sd/dynamics/integrate.py": ("timestep_convergence",),
+    "sd/bodies/body_correction.py": ("body_correction_bem", "plane_cell_viscosity"),
+    "sd/boundaries/base.py": ("jeffery_unbounded", "rigid_doublet"),
+    "sd/boundaries/rows.py": ("wall_cell_empty", "free_sphere_wall"),
 }
 
 

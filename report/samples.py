@@ -286,6 +286,18 @@ SAMPLE_DATA: dict[str, Callable[[], dict[str, Any]]] = {
                                       "rel_error": 4e-4 * (n / 300) ** -2}
                                      for q in ("drag", "torque", "spin", "stresslet")
                                      for n in (300.0, 1200.0, 4800.0)]},
+    "body_correction_bem": lambda: {"rows": [
+        {"N": n, "s": 2.05, **{m: {"eps_T": e * (n - 2 if m != "exact" else 1e-3)}
+                               for m, e in (("exact", 1e-5), ("none", -0.008),
+                                            ("no_intra", 0.01), ("nearest", -0.0078))}}
+        for n in (2, 3, 4, 6, 8)]},
+    "body_correction_effect": lambda: {
+        "jeffery": [{"a_r": a, "T_harris_pitman": 20.0 + a,
+                     "none": {"T": 19.8 + a, "r_e": a * 0.9, "S_xy": 10.0 * a},
+                     "exact": {"T": 20.1 + a, "r_e": a * 0.92, "S_xy": 9.8 * a}}
+                    for a in (2, 4, 8)],
+        "near_wall": [{"cell": c, "a_r": a, "L2l": p, "none": 20.0 + a, "exact": 20.3 + a}
+                      for c in ("plane", "rows") for a in (2, 4) for p in (0.75, 2.5)]},
     "bem_sd_chains": lambda: {"rows": [{"N": n, "s": 2 + g, "gap": g, "T_bem": 20.0 + n,
                                         "T_sd_lub": 20.1 + n, "T_sd_ff": 20.5 + n,
                                         "bem": [-0.1, -0.5, -0.9], "sd_lub": [-0.101, -0.5,

@@ -170,17 +170,19 @@ def test_a_registered_model_is_used_without_a_solver_edit() -> None:
                                 and s.min_gap == 0.125,
                                 build=lambda s: Doubled(s.flow))
     fiber = sd.Fiber(3, angle=0.3, force=(1.0, 0.5))
-    plain = sd.solve(sd.System(fibers=[fiber], min_gap=0.25), lubrication=False)
+    # without the one-body correction, whose exact part does not scale with the far field
+    plain = sd.solve(sd.System(fibers=[fiber], min_gap=0.25, body_correction="none"),
+                     lubrication=False)
     register(mod, first=True)
     try:
-        system = sd.System(fibers=[fiber], min_gap=0.125)
+        system = sd.System(fibers=[fiber], min_gap=0.125, body_correction="none")
         assert isinstance(system.boundary, Doubled)
         doubled = sd.solve(system, lubrication=False)
     finally:
         MODELS[:] = [m for m in MODELS if m[0] != "test-doubled"]
     # the imposed shear's part of the motion is unchanged (M and its inverse cancel), the
     # forced part halves: compare the force-driven difference with the force-free solve
-    free = sd.solve(sd.System(fibers=[sd.Fiber(3, angle=0.3)], min_gap=0.25),
-                    lubrication=False)
+    free = sd.solve(sd.System(fibers=[sd.Fiber(3, angle=0.3)], min_gap=0.25,
+                              body_correction="none"), lubrication=False)
     np.testing.assert_allclose(doubled.fiber_velocity - free.fiber_velocity,
                                2.0 * (plain.fiber_velocity - free.fiber_velocity), rtol=1e-10)

@@ -113,6 +113,23 @@ def body_correction_bem(ctx: RunContext) -> CaseResult:
                     f"{mode}: period error ε_T ({lab})", eT, 0.0, None, absolute=True,
                     reason=f"information: the {mode!r} alternative against the BEM"))
         rows.append(rec)
+    # the correction rotated with the body: θ ≠ 0, π/2 (where the table has no rows)
+    # against Bretherton's Ω(θ) = −½(1 − B cos 2θ), B = 1 + 2 Ω_BEM(0)
+    for n in (4, 8):
+        row = tab.free_row(n, 2.05)
+        B = 1.0 + 2.0 * row["omega_0"]["value"]
+        for th in (0.3, 0.25 * PI, 1.2):
+            om, _ = _omega(n, 2.05, th, "exact")
+            ref = -0.5 * (1.0 - B * math.cos(2.0 * th))
+            tol = abs(math.cos(2.0 * th)) * (bem_allowance(row, "omega_0") * abs(
+                row["omega_0"]["value"])) + 1e-7
+            metrics.append(Metric(
+                f"exact: Ω(θ={th:.3g}) vs Bretherton with the BEM's B (N={n},s=2.05)", om, ref,
+                tol, absolute=True,
+                reason="a body of revolution: Ω(θ) = −½(1 − B cos 2θ) (Bretherton 1962) with "
+                "B from the BEM's Ω(0); the BEM allowance on Ω(0) carried by |cos 2θ| + the "
+                "exact body's accuracy.  Catches a wrong rotation of ΔR, which θ = 0, π/2 "
+                "cannot see (a rotation by ±π/2 acts alike on the strain)"))
     # N = 2: the correction vanishes where SD is exact (vs the exact doublet)
     for s in (2.05, 2.1, 2.5, 3.0):
         rr, rs = (float(np.asarray(v).ravel()[0]) for v in doublet_coefficients(s))
