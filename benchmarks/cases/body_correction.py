@@ -130,6 +130,30 @@ def body_correction_bem(ctx: RunContext) -> CaseResult:
                 "B from the BEM's Ω(0); the BEM allowance on Ω(0) carried by |cos 2θ| + the "
                 "exact body's accuracy.  Catches a wrong rotation of ΔR, which θ = 0, π/2 "
                 "cannot see (a rotation by ±π/2 acts alike on the strain)"))
+    # the whole stresslet tensor at θ = 0.3 against the exact body's, rotated here by plain
+    # tensor algebra (S_lab = Q S_body Qᵀ, E_body = Qᵀ E Q): the rotation of ΔR's strain
+    # block, which Ω and S_xy cannot see (even in θ for the shear), shows in S_xx − S_yy
+    from sd.farfield.mobility import BASIS
+
+    th = 0.3
+    ex = isolated_body_resistance(4, 2.05)
+    Q = np.array([[math.cos(th), -math.sin(th), 0.0], [math.sin(th), math.cos(th), 0.0],
+                  [0.0, 0.0, 1.0]])
+    E = np.zeros((3, 3))
+    E[0, 1] = E[1, 0] = 0.5
+    e_body = np.einsum("mij,ij->m", BASIS, Q.T @ E @ Q)
+    s_body = -np.einsum("m,mij->ij", ex.free_stresslet(e_body), BASIS)  # particle sign
+    s_lab = Q @ s_body @ Q.T
+    _, S_sd = _omega(4, 2.05, th, "exact")
+    for (i, j), what in (((0, 0), "xx − yy"), ((0, 1), "xy")):
+        got = S_sd[0, 0] - S_sd[1, 1] if i == j else S_sd[0, 1]
+        ref = s_lab[0, 0] - s_lab[1, 1] if i == j else s_lab[0, 1]
+        metrics.append(Metric(
+            f"consistency: S_{what.replace(' ', '')} at θ=0.3 vs the rotated exact body "
+            "(N=4,s=2.05)", float(got), float(ref), 1e-6, kind="consistency",
+            reason="sd against sd's exact body, rotated by plain tensor algebra here (not "
+            "sd's rotation): the corrected isolated chain's stresslet tensor is the exact "
+            "body's; 1e-6 = the exact body's accuracy"))
     # N = 2: the correction vanishes where SD is exact (vs the exact doublet)
     for s in (2.05, 2.1, 2.5, 3.0):
         rr, rs = (float(np.asarray(v).ravel()[0]) for v in doublet_coefficients(s))
