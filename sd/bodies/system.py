@@ -22,7 +22,7 @@ import numpy as np
 from sd.bodies.body_correction import BODY_CORRECTIONS, DEFAULT_BODY_CORRECTION
 from sd.boundaries.walls import PlaneWall, Walls
 from sd.dynamics.forces import Repulsion, body_loads, repulsion_forces
-from sd.nearfield.lubrication import DEFAULT_CUTOFF, DEFAULT_FLOOR
+from sd.nearfield import DEFAULT_CUTOFF, DEFAULT_FLOOR
 
 if TYPE_CHECKING:
     from sd.boundaries.base import Boundary

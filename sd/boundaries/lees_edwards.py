@@ -28,7 +28,6 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from sd.boundaries.box import PeriodicBox
 
@@ -138,6 +137,8 @@ def pairs_within(
     owner = np.concatenate([np.arange(x.shape[0]), low])
     box = L.copy()
     box[1] = L[1] + 2.0 * c + 1.0
+    from scipy.spatial import cKDTree  # imported on first use: keeps `import sd` light
+
     tree = cKDTree(pts, boxsize=box)
     p = tree.query_pairs(c, output_type="ndarray").astype(np.int64)
     if len(p) == 0:

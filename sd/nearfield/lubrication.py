@@ -76,12 +76,7 @@ __all__ = [
     "mobility_scalars",
 ]
 
-#: Default centre-distance cut-off of the pair corrections (units of a), also
-#: ``System.lubrication_cutoff``'s: not 4a, where the second neighbours of a touching chain
-#: sit (round-off would keep some of those pairs and drop others; see :class:`sd.System`).
-DEFAULT_CUTOFF = 4.5
-#: Default floor on the surface gap at which the pair functions are evaluated (units of a).
-DEFAULT_FLOOR = 1e-6
+from sd.nearfield import DEFAULT_CUTOFF, DEFAULT_FLOOR  # noqa: E402  (defined once there)
 
 #: Dimensional prefactors of the A, B, C, G, H, M families (a = mu = 1).
 PREFACTORS = (6 * math.pi, 4 * math.pi, 8 * math.pi, 4 * math.pi, 8 * math.pi, 20 * math.pi / 3)
