@@ -266,6 +266,15 @@ def claim_metric(claim_id: str, cell: str, found: str, recorded: str | None, rea
     return m
 
 
+def info_metric(name: str, value: float, reference: float = 0.0, *, reason: str,
+                absolute: bool = False, **kw: Any) -> Metric:
+    """An information metric (no tolerance: it cannot fail): ``value`` beside ``reference``
+    with the reason saying why it is shown ("information: " is prefixed when missing)."""
+    if not reason.lower().startswith(("information", "informational")):
+        reason = "information: " + reason
+    return Metric(name, value, reference, None, absolute=absolute, reason=reason, **kw)
+
+
 def timing_metric(name: str, value: float, target: float, reason: str) -> Metric:
     """A wall-time ``value`` (s) against an upper ``target`` (checked in the perf suite only)."""
     return Metric(name, value, target, 0.0, bound=True, unit="s", timing=True, reason=reason)

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from benchmarks.cases.bem_tables import BEM_FLOOR, bem_allowance
-from benchmarks.registry import CaseResult, Metric, RunContext, register
+from benchmarks.registry import CaseResult, Metric, RunContext, info_metric, register
 from reference.bem import tables as bem_tables
 from reference.two_sphere import doublet_coefficients
 
@@ -109,9 +109,9 @@ def body_correction_bem(ctx: RunContext) -> CaseResult:
                         reason="sd against sd: the solver adds ΔS to the body stresslet "
                         "(particle sign); 1e-6 is the exact body's accuracy"))
             else:
-                metrics.append(Metric(
-                    f"{mode}: period error ε_T ({lab})", eT, 0.0, None, absolute=True,
-                    reason=f"information: the {mode!r} alternative against the BEM"))
+                metrics.append(info_metric(f"{mode}: period error ε_T ({lab})", eT,
+                                           absolute=True,
+                                           reason=f"the {mode!r} alternative against the BEM"))
         rows.append(rec)
     # the correction rotated with the body: θ ≠ 0, π/2 (where the table has no rows)
     # against Bretherton's Ω(θ) = −½(1 − B cos 2θ), B = 1 + 2 Ω_BEM(0)
@@ -166,8 +166,8 @@ def body_correction_bem(ctx: RunContext) -> CaseResult:
             f"two-sphere tables' accuracy + SD's pair functions, {DOUBLET_TOL:g}"))
     best = min(MODES, key=lambda m: worst[m])
     for m in MODES:
-        metrics.append(Metric(f"max |ε_T| over the rows: {m}", worst[m], 0.0, None,
-                              absolute=True, reason="information: the choice of the default"))
+        metrics.append(info_metric(f"max |ε_T| over the rows: {m}", worst[m],
+                                   absolute=True, reason="the choice of the default"))
     metrics.append(Metric(
         f"default ({DEFAULT_BODY_CORRECTION!r}) is the most accurate mode (1 = yes)",
         float(best == DEFAULT_BODY_CORRECTION), 1.0, 0.0, absolute=True,

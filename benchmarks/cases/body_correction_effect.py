@@ -23,7 +23,7 @@ import numpy as np
 from scipy.integrate import trapezoid
 
 from benchmarks.cases.plane import fixed_height_period
-from benchmarks.registry import CaseResult, Metric, RunContext, register
+from benchmarks.registry import CaseResult, Metric, RunContext, info_metric, register
 from reference import jeffery
 
 MODES = ("none", "exact")
@@ -79,9 +79,9 @@ def body_correction_effect(ctx: RunContext) -> CaseResult:
             rec[mode] = _free(n, mode)
             rec[mode]["r_e"] = _r_e(rec[mode]["T"])
         jeff.append(rec)
-        metrics.append(Metric(f"a_r={n}: T exact body / T pairwise", rec["exact"]["T"],
-                              rec["none"]["T"], None,
-                              reason="information: the correction's effect on the period"))
+        metrics.append(info_metric(f"a_r={n}: T exact body / T pairwise", rec["exact"]["T"],
+                                   rec["none"]["T"],
+                                   reason="the correction's effect on the period"))
         ctx.progress(f"a_r={n}: T pairwise {rec['none']['T']:.3f}, exact body "
                      f"{rec['exact']['T']:.3f}, Harris–Pitman {rec['T_harris_pitman']:.3f}")
     near = []
@@ -98,8 +98,8 @@ def body_correction_effect(ctx: RunContext) -> CaseResult:
                     x0 = 0.0 if cell == "plane" else 0.5 * walls.length  # inside the cell
                     rec[mode] = fixed_height_period(walls, n, yc, nth, mode, x0)["T"]
                 near.append(rec)
-                metrics.append(Metric(
+                metrics.append(info_metric(
                     f"{cell} a_r={n} L/2l={l2l:g}: T exact body / T pairwise", rec["exact"],
-                    rec["none"], None, reason="information: the correction near a wall"))
+                    rec["none"], reason="the correction near a wall"))
     return CaseResult(metrics=metrics, params={"modes": list(MODES), "n_theta_wall": nth},
                       data={"jeffery": jeff, "near_wall": near})

@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 import sd
-from benchmarks.registry import CaseResult, Metric, RunContext, register
+from benchmarks.registry import CaseResult, Metric, RunContext, info_metric, register
 
 
 def _run(system: sd.System, strain: float, dt: float, g: float) -> dict[str, Any]:
@@ -95,10 +95,10 @@ def suspension_bulk_vs_walls(ctx: RunContext) -> CaseResult:
             metrics.append(Metric(f"{label}: (η_r − 1)/φ {lab}", (v - 1.0) / res["phi"],
                                   0.0, None, absolute=True,
                                   reason="information: what each cell calls the viscosity"))
-        metrics.append(Metric(
+        metrics.append(info_metric(
             f"{label}: row cell (η_r − 1), fluid layer ×2 / ×1",
             (res["rows_thick_layer"]["eta_wall"] - 1.0) / (res["rows"]["eta_wall"] - 1.0), 1.0,
-            None, reason="information: a property of the suspension would not depend on the "
+            reason="a property of the suspension would not depend on the "
             "cell's pure-fluid layer; the leaky rows pass part of the particles' stress into it"))
     return CaseResult(metrics=metrics,
                       params={"gap": H, "length": Lx, "phi": phi, "strain": strain,

@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 import sd
-from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
+from benchmarks.registry import CaseResult, Metric, RunContext, best_time, info_metric, register
 from sd.boundaries.planes import PLANE_INNER
 from sd.dynamics.solver import solve_configuration
 
@@ -103,14 +103,14 @@ def plane_sphere_wall(ctx: RunContext) -> CaseResult:
             metrics.append(Metric(
                 f"h={h:g} {key}", lub[key], ex[key], NEAR_TOL if near else FAR_TOL,
                 reason=(NEAR_REASON if near else FAR_REASON)))
-        metrics.append(Metric(
-            f"h={h:g} Ω_F (rotation under F_x)", lub["Omega_F"], ex["Omega_F"], None,
-            reason="information: the coupling vanishes far away (relative error meaningless "
+        metrics.append(info_metric(
+            f"h={h:g} Ω_F (rotation under F_x)", lub["Omega_F"], ex["Omega_F"],
+            reason="the coupling vanishes far away (relative error meaningless "
             "there); the same solve as U_F"))
         for key in ("lambda", "U_shear"):
-            metrics.append(Metric(
-                f"h={h:g} {key} far field only", far[key], ex[key], None,
-                reason="information: RPB alone (no near field)"))
+            metrics.append(info_metric(
+                f"h={h:g} {key} far field only", far[key], ex[key],
+                reason="RPB alone (no near field)"))
         ctx.progress(f"h = {h:g}")
     return CaseResult(metrics=metrics, params={"heights": list(HEIGHTS)}, data={"rows": rows})
 
@@ -172,9 +172,9 @@ def plane_two_walls(ctx: RunContext) -> CaseResult:
                 "wall-wall reflection (2·9/16 vs 1.004 at the midplane: 3 % at H = 10), "
                 "restored by the slab residual (sd.farfield.slab); what is left is its O((a/H)^3) "
                 "Faxén terms"))
-            metrics.append(Metric(
+            metrics.append(info_metric(
                 f"H={H:g} {where} drag, superposition only", rows[-1]["superposition"], ref,
-                None, reason="information: far field with the two Blake images superposed, "
+                reason="far field with the two Blake images superposed, "
                 "no slab residual (Swan & Brady 2010)"))
     return CaseResult(metrics=metrics, params={"gaps": [10, 20, 40]}, data={"rows": rows})
 
@@ -256,16 +256,16 @@ def plane_spd(ctx: RunContext) -> CaseResult:
                "round-off only"),
         Metric("max |R − Rᵀ|/max|R|", max(asym_r), 0.0, 1e-10, absolute=True,
                reason="M⁻¹ (round-off amplified by cond(M)) plus symmetric corrections"),
-        Metric("min eig sym(M)", min(lam_m), 0.0, None,
-               reason="information: smallest eigenvalue over the configurations"),
+        info_metric("min eig sym(M)", min(lam_m), 0.0,
+               reason="smallest eigenvalue over the configurations"),
         Metric("M positive definite (1 = all)", float(all(v > 0 for v in lam_m)), 1.0, 0.0,
                reason="a mobility must be positive definite"),
         Metric("R positive definite (1 = all)", float(all(v > 0 for v in lam_r)), 1.0, 0.0,
                reason="a resistance must be positive definite (the sphere-plane correction "
                "R_ex − R_1 keeps it so)"),
     ]
-    metrics.append(Metric("min eig sym(R)", min(lam_r), 0.0, None,
-                          reason="information: smallest eigenvalue over the configurations"))
+    metrics.append(info_metric("min eig sym(R)", min(lam_r), 0.0,
+                          reason="smallest eigenvalue over the configurations"))
     return CaseResult(metrics=metrics, params={"configurations": n_cfg},
                       data={"lam_m": lam_m, "lam_r": lam_r})
 
@@ -410,8 +410,8 @@ def plane_fiber_wall(ctx: RunContext) -> CaseResult:
                               "(DECAY_BAND)"))
         for rr in rows:
             if rr["a_r"] == n:
-                metrics.append(Metric(f"a_r={n} L/2l={rr['L2l']} T/T_unb", rr["ratio"], 1.0, None,
-                                      reason="information: the wall effect on the period"))
+                metrics.append(info_metric(f"a_r={n} L/2l={rr['L2l']} T/T_unb", rr["ratio"], 1.0,
+                                      reason="the wall effect on the period"))
     return CaseResult(metrics=metrics, params={"positions": list(positions),
                                                "chains": list(chains), "n_theta": nth},
                       data={"rows": rows})
@@ -449,9 +449,9 @@ def plane_fiber_bem(ctx: RunContext) -> CaseResult:
                     "(N = 8, bem_chain_shear); the plane model should add no more than the "
                     "RPB/lubrication error of one sphere (≤ 1 %, plane_sphere_wall)"))
                 if abs(v_b) > 1e-4:  # V = 0 by symmetry at θ = 0, 90°
-                    metrics.append(Metric(
-                        f"n={n} L/2l={L2l} θ={math.degrees(th):.0f}° V", v, v_b, None,
-                        reason="information: V is a small difference (zero far away)"))
+                    metrics.append(info_metric(
+                        f"n={n} L/2l={L2l} θ={math.degrees(th):.0f}° V", v, v_b,
+                        reason="V is a small difference (zero far away)"))
                 ctx.progress(f"n={n} L/2l={L2l} θ={th:.2f}: SD {om:.4f}, BEM {om_b:.4f}")
     return CaseResult(metrics=metrics, params={"spacing": sp}, data={"rows": rows})
 

@@ -20,7 +20,7 @@ import math
 import numpy as np
 
 import sd
-from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
+from benchmarks.registry import CaseResult, Metric, RunContext, best_time, info_metric, register
 from reference import jeffery
 from sd.dynamics.integrate import step_sizes
 from sd.dynamics.penalty import PaperRigidity, PaperScheme
@@ -152,13 +152,13 @@ def rigidity_scheme(ctx: RunContext) -> CaseResult:
                 ctx.progress(f"a_r = {n}, {tq}, dt = {h}: T = {r['T']}, "
                              f"<S_xy> = {r['S_mean']:.4f}")
                 if r["T"] is not None:
-                    metrics.append(Metric(
-                        f"a_r={n} {tq} dt={h}: T paper vs exact", r["T"], T_ex, None,
-                        reason="information: the scheme's model error (free spheres carry "
+                    metrics.append(info_metric(
+                        f"a_r={n} {tq} dt={h}: T paper vs exact", r["T"], T_ex,
+                        reason="the scheme's model error (free spheres carry "
                         "no transverse constraint force) plus its step error", unit="1/γ̇"))
-                metrics.append(Metric(
-                    f"a_r={n} {tq} dt={h}: <S_xy> paper vs exact", r["S_mean"], S_ex, None,
-                    reason="information: relative deviation = that of the dilute η_r − 1 "
+                metrics.append(info_metric(
+                    f"a_r={n} {tq} dt={h}: <S_xy> paper vs exact", r["S_mean"], S_ex,
+                    reason="relative deviation = that of the dilute η_r − 1 "
                     "(over whole half-turns; over the run if the fiber stalls)"))
             T = rows["T"]
             if all(v is not None for v in T[-2:]):
@@ -168,9 +168,9 @@ def rigidity_scheme(ctx: RunContext) -> CaseResult:
                     "from the exact constraint (several %), so that what is reported is "
                     "the scheme's, not the step's"))
             else:
-                metrics.append(Metric(
-                    f"a_r={n} {tq}: turns at dt={dts[-1]} (1 = tumbles)", 0.0, 1.0, None,
-                    reason=f"information: the fiber stalls at θ = {rows['theta_end'][-1]:.3f} "
+                metrics.append(info_metric(
+                    f"a_r={n} {tq}: turns at dt={dts[-1]} (1 = tumbles)", 0.0, 1.0,
+                    reason=f"the fiber stalls at θ = {rows['theta_end'][-1]:.3f} "
                     f"(|Ω| = {abs(rows['omega_end'][-1]):.2e} at γ̇t = {t_end:.1f}): the "
                     "restoring torques are a net external torque on the fiber"))
             d_n["paper"][tq] = rows
@@ -188,9 +188,9 @@ def rigidity_scheme(ctx: RunContext) -> CaseResult:
             d_n["floor"]["T"].append(r["T"])
             d_n["floor"]["dev_log"].append(dev * math.log(1.0 / fl))
             ctx.progress(f"a_r = {n}, internal, lubrication floor {fl:g}: T = {r['T']:.5f}")
-            metrics.append(Metric(
-                f"a_r={n} internal dt=0.05 floor={fl:g}: T paper vs exact", r["T"], T_ex, None,
-                reason="information: the scheme's deviation against the touching spheres' "
+            metrics.append(info_metric(
+                f"a_r={n} internal dt=0.05 floor={fl:g}: T paper vs exact", r["T"], T_ex,
+                reason="the scheme's deviation against the touching spheres' "
                 "lubrication floor ε (default 1e-6); dev·ln(1/ε) ≈ const means ~1/ln(1/ε)"))
         data[str(n)] = d_n
     if full:
@@ -207,25 +207,25 @@ def rigidity_scheme(ctx: RunContext) -> CaseResult:
                                           "stretch": r["stretch"]}
                 ref_T = data["4"]["exact"]["T"] if lub else ref_ff["T"]
                 if r["T"] is not None:
-                    metrics.append(Metric(
-                        f"a_r=4 internal {key}: T paper vs exact", r["T"], ref_T, None,
-                        reason="information: sensitivity to the eq-7 gap floor and to "
+                    metrics.append(info_metric(
+                        f"a_r=4 internal {key}: T paper vs exact", r["T"], ref_T,
+                        reason="sensitivity to the eq-7 gap floor and to "
                         "lubrication"))
         data["rk4"] = {"dt": [0.1, 0.05, 0.025], "T": []}
         for h in data["rk4"]["dt"]:
             r = paper_run(4, h, 2.0 * data["4"]["exact"]["T"], PaperRigidity(torque="internal"),
                           method="rk4")
             data["rk4"]["T"].append(r["T"])
-            metrics.append(Metric(
+            metrics.append(info_metric(
                 f"a_r=4 internal RK4 dt={h}: T paper vs exact", r["T"], data["4"]["exact"]["T"],
-                None, reason="information: RK4 with the lagged loads frozen over the step; "
+                reason="RK4 with the lagged loads frozen over the step; "
                 "its stages open the contacts to gaps ~h², where the touching spheres' "
                 "lubrication is weaker (log), so it converges slowly to Euler's limit"))
     costs = _step_costs(4)
     data["step_cost"] = costs
     for k, v in costs.items():
-        metrics.append(Metric(f"wall time per step, a_r=4, {k}", v, costs["exact_rk4"], None,
-                              reason="information: best of 3 × 10 steps (s); reference = "
+        metrics.append(info_metric(f"wall time per step, a_r=4, {k}", v, costs["exact_rk4"],
+                              reason="best of 3 × 10 steps (s); reference = "
                               "the exact scheme's RK4 step", unit="s"))
     return CaseResult(
         metrics=metrics,

@@ -27,7 +27,7 @@ from benchmarks.cases.suspension_common import (
     size,
     study,
 )
-from benchmarks.registry import CaseResult, Metric, RunContext, register
+from benchmarks.registry import CaseResult, Metric, RunContext, info_metric, register
 from benchmarks.stats import MIN_INDEPENDENT, difference_check, error_bar_problem
 from sd.bodies.suspension import areal_fraction
 from sd.runs.timeseries import combine
@@ -276,9 +276,9 @@ def suspension_consistency(ctx: RunContext) -> CaseResult:
                f"{pts[1]['k']:.4f} ± {pts[1]['err']:.2g} at {pts[1]['phi']:g}, "
                f"{pts[0]['n']} seeds")
         if a == 1:
-            metrics.append(Metric(
-                "spheres, sheared band: (η_r − 1)/φ at φ → 0", k0, ref, None,
-                reason=f"information: {txt}; sheared spheres build up close pairs at a rate "
+            metrics.append(info_metric(
+                "spheres, sheared band: (η_r − 1)/φ at φ → 0", k0, ref,
+                reason=f"{txt}; sheared spheres build up close pairs at a rate "
                 "∝ φ γ̇, so after a fixed strain the pair term is further along at the larger "
                 "φ and the line is not the dilute slope — the checked dilute limit is the "
                 "fresh-configuration one above"))
@@ -298,25 +298,24 @@ def suspension_consistency(ctx: RunContext) -> CaseResult:
         np.linspace(1.05, 5.0, 9), np.linspace(5.5, 0.5 * scell["gap"], 6)]))
     k_avg_s = _uniform_gap_average(prof_s, scell["gap"])
     sph_lo = pts_by[(1, phis[0])]
-    metrics.append(Metric(
+    metrics.append(info_metric(
         f"spheres over the whole gap, φ={phis[0]:g}: (η_r − 1)/φ",
-        (sph_lo["eta"] - 1.0) / sph_lo["phi_actual"], k_avg_s, None,
-        reason=f"information: against one sphere's coefficient averaged uniformly over the "
+        (sph_lo["eta"] - 1.0) / sph_lo["phi_actual"], k_avg_s,
+        reason=f"against one sphere's coefficient averaged uniformly over the "
         f"study cell's gap ({k_avg_s:.3f}; {prof_s['k'][-1]:.3f} at mid-gap): a sphere "
         "within the exact sphere–plane correction (gap < 4a) adds 10–17× the mid-gap value "
         "to the wall force, so η_r − 1 of a whole-gap suspension is mostly theirs"))
     for d in dilution:
-        metrics.append(Metric(
+        metrics.append(info_metric(
             f"one sphere: stresslet/wall-force (η_r − 1), fluid layer {d['fluid_layer']:g}",
-            d["ratio"], d["model"], None,
-            reason="information: the wall force also carries the drag of the pure-fluid "
+            d["ratio"], d["model"],
+            reason="the wall force also carries the drag of the pure-fluid "
             "layer, which the particles do not change, so η_r − 1 from it is the particle "
             "stress's × layer/(H + layer) (that model is the reference)"))
     for a in (2, 4):
-        metrics.append(Metric(
+        metrics.append(info_metric(
             f"one a_r={a} fiber at mid-gap: k_fiber/k_sphere", coeffs[a]["k"] / k_mid, 1.0,
-            None,
-            reason=f"information: per sphere, the orbit-averaged fiber raises η_r more than "
+            reason=f"per sphere, the orbit-averaged fiber raises η_r more than "
             f"a free sphere (k = {coeffs[a]['k']:.4f} vs {k_mid:.4f}; over uniform θ "
             f"{coeffs[a]['k_uniform']:.4f}): the dilute limit of 'fibers above spheres'"))
     # -- the paper's findings on the study's points (η_r rising with φ: checked in
@@ -362,14 +361,14 @@ def suspension_consistency(ctx: RunContext) -> CaseResult:
                                          False, why))
     var = {(p["a_r"], p["phi"]): p["eta_var"] for p in st["points"]}
     for a in BODIES:
-        metrics.append(Metric(
+        metrics.append(info_metric(
             f"{_label(a)}: variance of η_r(t), φ={phis[-1]:g} over φ={phis[0]:g}",
-            var[(a, phis[-1])] / var[(a, phis[0])], 1.0, None,
-            reason="information: the paper finds the variance rising with φ (> 1 agrees)"))
-    metrics.append(Metric(
+            var[(a, phis[-1])] / var[(a, phis[0])], 1.0,
+            reason="the paper finds the variance rising with φ (> 1 agrees)"))
+    metrics.append(info_metric(
         f"variance of η_r(t), a_r=4 over a_r=2, φ={phis[-1]:g}",
-        var[(4, phis[-1])] / var[(2, phis[-1])], 1.0, None,
-        reason="information: the paper finds a_r = 4 fluctuating more than a_r = 2 (> 1 agrees)"))
+        var[(4, phis[-1])] / var[(2, phis[-1])], 1.0,
+        reason="the paper finds a_r = 4 fluctuating more than a_r = 2 (> 1 agrees)"))
     depth = [r for r in runs if r["band"] is None]
     depth_out = None
     if depth:
@@ -391,16 +390,16 @@ def suspension_consistency(ctx: RunContext) -> CaseResult:
                      "single_mid": one[16.0]["k"][1] / one[8.0]["k"][1],
                      "single_near": one[16.0]["k"][0] / one[8.0]["k"][0],
                      "single_mid_stresslet": one[16.0]["k_s"][1] / one[8.0]["k_s"][1]}
-        metrics.append(Metric(
-            "spheres φ=0.1: (η_r − 1) at Lz = 16 over Lz = 8, wall force", rw, 0.5, None,
-            reason=f"information: ± {ew:.2g}; at the same areal fraction twice the depth is "
+        metrics.append(info_metric(
+            "spheres φ=0.1: (η_r − 1) at Lz = 16 over Lz = 8, wall force", rw, 0.5,
+            reason=f"± {ew:.2g}; at the same areal fraction twice the depth is "
             f"half the volume fraction (reference 1/2, the 1/Lz scaling). One sphere: "
             f"{depth_out['single_mid']:.3f} at mid-gap but {depth_out['single_near']:.3f} at "
             "y = 3 (inside the exact sphere–plane correction, whose excess grows as the wall "
             "rows leak more), so the whole-gap suspension need not follow 1/Lz"))
-        metrics.append(Metric(
-            "spheres φ=0.1: (η_r − 1) at Lz = 16 over Lz = 8, particle stress", rs, 0.5, None,
-            reason=f"information: ± {es:.2g}; one sphere at mid-gap "
+        metrics.append(info_metric(
+            "spheres φ=0.1: (η_r − 1) at Lz = 16 over Lz = 8, particle stress", rs, 0.5,
+            reason=f"± {es:.2g}; one sphere at mid-gap "
             f"{depth_out['single_mid_stresslet']:.3f} (1/2 less the wider rows' extra slip)"))
     return CaseResult(
         metrics=metrics,

@@ -49,7 +49,7 @@ from benchmarks.cases.suspension_common import (
     study,
     time_claims,
 )
-from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
+from benchmarks.registry import CaseResult, Metric, RunContext, best_time, info_metric, register
 from benchmarks.stats import difference_check
 
 # ---------------------------------------------------------------------------------------
@@ -74,9 +74,9 @@ def suspension_viscosity_time(ctx: RunContext) -> CaseResult:
     metrics = []
     for r in st["runs"]:
         tag = f"{_label(r['a_r'])} φ={r['phi']:g} seed {r['seed']}"
-        metrics.append(Metric(
-            f"{tag}: mean η_r", r["eta_mean"], 1.0, None,
-            reason=f"information: ± {r['eta_sem']:.2g} (block), variance {r['eta_var']:.3g}, "
+        metrics.append(info_metric(
+            f"{tag}: mean η_r", r["eta_mean"], 1.0,
+            reason=f"± {r['eta_sem']:.2g} (block), variance {r['eta_var']:.3g}, "
             f"transient cut at γ̇t = {r['cut_strain']:.3g}, correlation time "
             f"{r['eta_tau_strain']:.2g} strain; stresslet estimate {r['eta_s_mean']:.4f} ± "
             f"{r['eta_s_sem']:.2g}; {r['retries']} step retries"))
@@ -124,9 +124,9 @@ def suspension_viscosity_fraction(ctx: RunContext) -> CaseResult:
     st = study(ctx.suite, ctx)
     metrics = []
     for p in st["points"]:
-        metrics.append(Metric(
-            f"{_label(p['a_r'])} φ={p['phi']:g}: η_r", p["eta"], 1.0, None,
-            reason=f"information: ± {p['eta_err']:.2g} ({len(p['seeds'])} seed(s)); "
+        metrics.append(info_metric(
+            f"{_label(p['a_r'])} φ={p['phi']:g}: η_r", p["eta"], 1.0,
+            reason=f"± {p['eta_err']:.2g} ({len(p['seeds'])} seed(s)); "
             f"(η_r − 1)/φ = {(p['eta'] - 1) / p['phi_actual']:.3f}; stresslet estimate "
             f"{p['eta_s']:.4f} ± {p['eta_s_err']:.2g}; {100 * p['near_wall_fraction']:.0f} % "
             "of the spheres within the exact sphere–plane correction (gap < 4a)"))
@@ -208,9 +208,9 @@ def suspension_performance(ctx: RunContext) -> CaseResult:
         for key, what in (("time_s", ""), ("time_1thread_s", ", 1 BLAS thread")):
             p = float(np.polyfit(np.log([r["n_total"] for r in rr]),
                                  np.log([r[key] for r in rr]), 1)[0])
-            metrics.append(Metric(
-                f"{_label(a)}: fitted exponent of step time vs N{what}", p, 3.0, None,
-                reason="information: dense factorisations are O(N³), the Ewald sums and "
+            metrics.append(info_metric(
+                f"{_label(a)}: fitted exponent of step time vs N{what}", p, 3.0,
+                reason="dense factorisations are O(N³), the Ewald sums and "
                 "pair terms O(N²); small N is overhead-dominated"))
     # the one-body correction's cost (issue: ≤ 10 % per step at 300 spheres of a_r = 4
     # fibers): the same system with and without it, timed alternately in this process

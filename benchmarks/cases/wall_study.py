@@ -30,7 +30,7 @@ from scipy.integrate import trapezoid
 import sd
 from benchmarks.cases.wall_claims import claim_metrics, evaluate
 from benchmarks.cases.walls import dt_convergence_checks
-from benchmarks.registry import CaseResult, Metric, RunContext, register
+from benchmarks.registry import CaseResult, Metric, RunContext, info_metric, register
 from reference import jeffery
 
 GAP = 40.0
@@ -166,8 +166,8 @@ def wall_study(ctx: RunContext) -> CaseResult:
     for r in rows:
         tag = f"a_r={r['a_r']} L/2l={r['L2l']:g}"
         metrics += [
-            Metric(f"{tag}: T/T_JHP", r["T_over_jhp"], 1.0, None,
-                   reason="information: against Jeffery + Harris-Pitman at the nominal 2U/H "
+            info_metric(f"{tag}: T/T_JHP", r["T_over_jhp"], 1.0,
+                   reason="against Jeffery + Harris-Pitman at the nominal 2U/H "
                    "(the bumpy wall slips; see T·γ̇_cell)"),
             Metric(f"{tag}: T·γ̇_cell/T_unbounded", r["T_over_unbounded"], 1.0,
                    0.02 if r["L2l_actual"] >= 2.5 else None,
@@ -220,11 +220,11 @@ def wall_study_convergence(ctx: RunContext) -> CaseResult:
         v = [r[q] for r in by_dt]
         d1, d2 = abs(v[0] - v[1]), abs(v[1] - v[2])
         order = math.log(d1 / d2) / math.log(2.0) if d1 > 0 and d2 > 0 else float("nan")
-        metrics.append(Metric(f"Δt: {q} at Δtγ̇ = 0.1 vs 0.05", v[1], v[2], None,
-                              reason=f"information: observed order {order:.2f}"))
+        metrics.append(info_metric(f"Δt: {q} at Δtγ̇ = 0.1 vs 0.05", v[1], v[2],
+                              reason=f"observed order {order:.2f}"))
         s = [r[q] for r in by_sp]
-        metrics.append(Metric(f"spacing: {q} at 2.5 vs 2", s[1], s[2], None,
-                              reason=f"information: spacing 4: {s[0]:.5g}"))
+        metrics.append(info_metric(f"spacing: {q} at 2.5 vs 2", s[1], s[2],
+                              reason=f"spacing 4: {s[0]:.5g}"))
     # the period's crossings come from the Hermite spline through (θ, Ω), O(Δt⁴), so the
     # RK4 rule applies to T (the amplitude and F_y extremum are sampled maxima, O(Δt²)
     # from the sampling alone: information above)
@@ -285,12 +285,12 @@ def wall_study_fem(ctx: RunContext) -> CaseResult:
                reason="direction of the wall effect on the period: longer near a no-slip "
                f"wall in the 2D FEM ({r_fem:.3f}) and in the paper (Fig 4); SD between "
                f"smooth planes: {r_pl:.4f}"),
-        Metric("SD row walls T(0.75)/T(2.5) > 1 (1 = yes)", float(r_sd > 1.0), 1.0, None,
-               reason=f"information: {r_sd:.4f} — the paper's bumpy, leaky rows with the exact "
+        info_metric("SD row walls T(0.75)/T(2.5) > 1 (1 = yes)", float(r_sd > 1.0), 1.0,
+               reason=f"{r_sd:.4f} — the paper's bumpy, leaky rows with the exact "
                "plane correction tapered off at δ = 2–4 turn a near-wall fiber faster "
                "(wall_fiber_bem, wall_models): a property of that wall model, not a check"),
-        Metric("SD T(0.75)/T(2.5) rows, plane vs FEM", r_sd, r_fem, None,
-               reason=f"information: 2D and 3D magnitudes differ; plane walls {r_pl:.4f}"),
+        info_metric("SD T(0.75)/T(2.5) rows, plane vs FEM", r_sd, r_fem,
+               reason=f"2D and 3D magnitudes differ; plane walls {r_pl:.4f}"),
         Metric("θ of max lift [deg], SD vs FEM", ang_sd, ang_fem, 15.0, absolute=True,
                reason="the lift extremum is set by the near-wall gap geometry; 15° covers the "
                "36-angle resolution (5°) and the 2D/3D difference seen in fem_near_wall"),
@@ -354,9 +354,9 @@ def wall_models(ctx: RunContext) -> CaseResult:
                 "lengths from each) the fiber turns "
                 "as in unbounded shear: 2 %, as for the row walls (wall_study)" if far else
                 "information: the smooth-wall effect on the period"))
-            metrics.append(Metric(
+            metrics.append(info_metric(
                 f"{tag}: rows/plane period", rs["T_over_unbounded"] / rp["T_over_unbounded"],
-                1.0, None, reason="information: the two wall models' periods (each at its "
+                1.0, reason="the two wall models' periods (each at its "
                 "own cell shear rate)"))
             metrics.append(Metric(
                 f"{tag}: pole-vault amplitude rows − plane [a]", rs["amplitude"] - rp["amplitude"],

@@ -22,7 +22,7 @@ import numpy as np
 from scipy.integrate import trapezoid
 
 import sd
-from benchmarks.registry import CaseResult, Metric, RunContext, best_time, register
+from benchmarks.registry import CaseResult, Metric, RunContext, best_time, info_metric, register
 from reference import two_sphere
 from sd.boundaries.walls import DEFAULT_DEPTH, DEFAULT_FLUID_LAYER
 from sd.dynamics.solver import solve_configuration
@@ -114,9 +114,9 @@ def wall_cell_z(ctx: RunContext) -> CaseResult:
         ctx.progress(f"fiber a_r = {n}")
     metrics = []
     for r in scan:
-        metrics.append(Metric(
+        metrics.append(info_metric(
             f"γ_eff/γ Lz={r['depth']:g} layer={r['fluid_layer']:g}", r["gamma_ratio"], 1.0,
-            None, reason="information: wall slip of the bumpy wall (1 = plane wall)"))
+            reason="wall slip of the bumpy wall (1 = plane wall)"))
     default = next(r for r in scan if r["depth"] == DEFAULT_DEPTH
                    and r["fluid_layer"] == DEFAULT_FLUID_LAYER)
     metrics.append(Metric(
@@ -125,9 +125,9 @@ def wall_cell_z(ctx: RunContext) -> CaseResult:
         reason="Stokes flow between walls periodic in x is linear in y up to terms decaying "
         "as exp(-2π d/spacing) (< 1e-5 at d >= 8 from the rows); 1e-4 U allows the Ewald "
         "tolerance (1e-6 relative) times the wall forces"))
-    metrics.append(Metric(
-        "default cell: apparent lower wall y0", default["y0"], 0.0, None,
-        reason="information: where the fitted profile reaches -U (plane wall: y0 = 0)"))
+    metrics.append(info_metric(
+        "default cell: apparent lower wall y0", default["y0"], 0.0,
+        reason="where the fitted profile reaches -U (plane wall: y0 = 0)"))
     for f in fibers:
         ok = f["n"] == 4 and f["gap"] == 160.0 and f["depth"] == DEFAULT_DEPTH
         metrics.append(Metric(
@@ -406,9 +406,9 @@ def wall_convergence(ctx: RunContext) -> CaseResult:
                 ctx.progress(f"{name} = {v}, L/2l = {L2l}: γ̇T = {res['T']:.5f}")
             st["T"][str(L2l)] = Ts
             e2 = abs(Ts[1] - Ts[2])
-            metrics.append(Metric(
-                f"{name}: γ̇T change coarsest→finest, L/2l={L2l}", Ts[0], Ts[2], None,
-                reason=f"information: convergence in {name} (finest = reference); "
+            metrics.append(info_metric(
+                f"{name}: γ̇T change coarsest→finest, L/2l={L2l}", Ts[0], Ts[2],
+                reason=f"convergence in {name} (finest = reference); "
                 f"middle→finest {e2 / abs(Ts[2]):.1e} relative"))
             if name == "dt":
                 metrics += dt_convergence_checks(Ts, values, f"L/2l={L2l}")
