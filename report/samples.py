@@ -297,7 +297,12 @@ SAMPLE_DATA: dict[str, Callable[[], dict[str, Any]]] = {
                      "exact": {"T": 20.1 + a, "r_e": a * 0.92, "S_xy": 9.8 * a}}
                     for a in (2, 4, 8)],
         "near_wall": [{"cell": c, "a_r": a, "L2l": p, "none": 20.0 + a, "exact": 20.3 + a}
-                      for c in ("plane", "rows") for a in (2, 4) for p in (0.75, 2.5)]},
+                      for c in ("plane", "rows") for a in (2, 4) for p in (0.75, 2.5)],
+        "suspensions": [{"a_r": a, "phi": p, "seed": 1,
+                         **{m: {"eta": 1.1 + p + d, "eta_err": 0.01, "eta_s": 1.12 + p + d,
+                                "eta_s_err": 0.01} for m, d in (("none", 0.0), ("exact", -0.01))}}
+                        for a in (2, 4) for p in (0.1, 0.3)],
+        "suspension_size": "quick"},
     "bem_sd_chains": lambda: {"rows": [{"N": n, "s": 2 + g, "gap": g, "T_bem": 20.0 + n,
                                         "T_sd_lub": 20.1 + n, "T_sd_ff": 20.5 + n,
                                         "bem": [-0.1, -0.5, -0.9], "sd_lub": [-0.101, -0.5,

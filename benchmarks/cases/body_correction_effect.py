@@ -101,5 +101,36 @@ def body_correction_effect(ctx: RunContext) -> CaseResult:
                 metrics.append(info_metric(
                     f"{cell} a_r={n} L/2l={l2l:g}: T exact body / T pairwise", rec["exact"],
                     rec["none"], reason="the correction near a wall"))
+    # the suspensions of the paper's Figs 9–10 (the study's grid, fibers a_r = 2, 4): the
+    # study itself runs with the default ("exact"); the same runs again pairwise
+    from benchmarks.cases.suspension_common import (
+        _cost,
+        _workers,
+        pool_map,
+        run_suspension,
+        study,
+        study_jobs,
+    )
+
+    st = study(ctx.suite, ctx)
+    jobs = [dict(j, body_correction="none") for j in study_jobs(ctx.suite) if j["a_r"] != 1]
+    ctx.progress(f"suspensions pairwise: {len(jobs)} runs")
+    pair = pool_map(run_suspension, jobs, _workers(), _cost)
+    susp = []
+    for r in pair:
+        ex = [p for p in st["runs"] if (p["a_r"], p["phi"], p["seed"]) ==
+              (r["a_r"], r["phi"], r["seed"])][0]
+        rec = {"a_r": r["a_r"], "phi": r["phi"], "seed": r["seed"],
+               "none": {"eta": r["eta_mean"], "eta_err": r["eta_sem"],
+                        "eta_s": r["eta_s_mean"], "eta_s_err": r["eta_s_sem"]},
+               "exact": {"eta": ex["eta_mean"], "eta_err": ex["eta_sem"],
+                         "eta_s": ex["eta_s_mean"], "eta_s_err": ex["eta_s_sem"]}}
+        susp.append(rec)
+        metrics.append(info_metric(
+            f"suspension a_r={r['a_r']} φ={r['phi']:g}: η_r exact body vs pairwise",
+            ex["eta_mean"], r["eta_mean"], absolute=True,
+            reason=f"the correction's effect on the wall-force η_r (error bars "
+            f"{ex['eta_sem']:.2g}, {r['eta_sem']:.2g})"))
     return CaseResult(metrics=metrics, params={"modes": list(MODES), "n_theta_wall": nth},
-                      data={"jeffery": jeff, "near_wall": near})
+                      data={"jeffery": jeff, "near_wall": near, "suspensions": susp,
+                            "suspension_size": st["size"]})

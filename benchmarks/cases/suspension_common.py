@@ -65,19 +65,22 @@ def _label(a_r: int) -> str:
 
 
 def build_system(cell: dict[str, float], a_r: int, phi: float, seed: int,
-                 band: tuple[float, float] | None = None, repulsion: bool = True) -> sd.System:
+                 band: tuple[float, float] | None = None, repulsion: bool = True,
+                 body_correction: str | None = None) -> sd.System:
     """A random suspension in the cell; ``band`` = (y_lo, y_hi) confines it to that slab.
 
     The band suspension is placed by :func:`sd.random_suspension` in a cell of gap
     y_hi − y_lo and shifted up by y_lo, so its bodies keep ≥ y_lo + 1 from the lower
     plane; φ is still counted over the whole cell (H·Lx).  ``repulsion``: the paper's
-    eq 7 (:data:`REPULSION`) or none.
+    eq 7 (:data:`REPULSION`) or none.  ``body_correction``: ``System.body_correction``
+    (None: its default).
     """
     walls = sd.Walls(**cell)
     rep = sd.Repulsion(**REPULSION) if repulsion else None
     if band is None:
+        kw = {} if body_correction is None else {"body_correction": body_correction}
         return sd.random_suspension(walls=walls, aspect_ratio=a_r, areal_fraction=phi,
-                                    seed=seed, repulsion=rep)
+                                    seed=seed, repulsion=rep, **kw)
     lo, hi = band
     n_target = phi * walls.gap * walls.length / math.pi
     inner = sd.Walls(**dict(cell, gap=hi - lo))
@@ -162,14 +165,16 @@ def _stats(x: np.ndarray, cut: int) -> dict[str, Any]:
 def run_suspension(spec: dict[str, Any]) -> dict[str, Any]:
     """Simulate one suspension and reduce it (module docstring).
 
-    ``spec``: cell (sd.Walls arguments), a_r, phi, seed, strain, optional band and
-    ``average`` ("mser": cut the transient; "all": no cut, for runs that start steady).
+    ``spec``: cell (sd.Walls arguments), a_r, phi, seed, strain, optional band,
+    ``average`` ("mser": cut the transient; "all": no cut, for runs that start steady) and
+    ``body_correction`` (``System.body_correction``; default the System's).
     """
     from sd.boundaries.rows import empty_cell_stress
 
     t0 = time.perf_counter()
     cell = spec["cell"]
-    system = build_system(cell, spec["a_r"], spec["phi"], spec["seed"], spec.get("band"))
+    system = build_system(cell, spec["a_r"], spec["phi"], spec["seed"], spec.get("band"),
+                          body_correction=spec.get("body_correction"))
     walls = system.walls
     g = walls.shear_rate
     dt = spec.get("dt", DT)

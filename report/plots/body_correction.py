@@ -61,4 +61,16 @@ def before_after(case: dict[str, Any]) -> str:
     for r in d["near_wall"]:
         out.append(f"| {r['cell']} | {r['a_r']} | {r['L2l']:g} | {r['none']:.3f} | "
                    f"{r['exact']:.3f} | {r['exact'] / r['none'] - 1:+.2%} |")
+    if d.get("suspensions"):
+        out += ["", f"**Suspensions between the paper's row walls** (the study's "
+                f"{d.get('suspension_size', '')} grid, one run per row; η_r from the wall "
+                "shear force and from the particle stress, ± the blocking error bar):", "",
+                "| a_r | φ | seed | η_r pairwise | η_r exact body | η_S pairwise "
+                "| η_S exact body |", "|---|---|---|---|---|---|---|"]
+        for r in d["suspensions"]:
+            a, b = r["none"], r["exact"]
+            out.append(f"| {r['a_r']} | {r['phi']:g} | {r['seed']} | {a['eta']:.4f} ± "
+                       f"{a['eta_err']:.4f} | {b['eta']:.4f} ± {b['eta_err']:.4f} | "
+                       f"{a['eta_s']:.4f} ± {a['eta_s_err']:.4f} | {b['eta_s']:.4f} ± "
+                       f"{b['eta_s_err']:.4f} |")
     return "\n".join(out)
