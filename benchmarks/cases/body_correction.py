@@ -71,7 +71,10 @@ def body_correction_bem(ctx: RunContext) -> CaseResult:
     metrics: list[Metric] = []
     rows: list[dict[str, Any]] = []
     worst = {m: 0.0 for m in MODES}
-    for row in tab.free():
+    # quick: the s = 2.05 rows (the paper's near-touching chains; each new shape costs its
+    # exact body once, 2–15 s); standard and full: every shipped row
+    rows_in = [r for r in tab.free() if ctx.suite != "quick" or abs(r["s"] - 2.05) < 1e-9]
+    for row in rows_in:
         n, s = int(row["N"]), float(row["s"])
         ref0, ref90 = row["omega_0"]["value"], row["omega_90"]["value"]
         T_ref = bem_tables.period(ref0, ref90)
@@ -155,7 +158,7 @@ def body_correction_bem(ctx: RunContext) -> CaseResult:
             "sd's rotation): the corrected isolated chain's stresslet tensor is the exact "
             "body's; 1e-6 = the exact body's accuracy"))
     # N = 2: the correction vanishes where SD is exact (vs the exact doublet)
-    for s in (2.05, 2.1, 2.5, 3.0):
+    for s in (2.05, 2.1, 2.5, 3.0) if ctx.suite != "quick" else (2.05,):
         rr, rs = (float(np.asarray(v).ravel()[0]) for v in doublet_coefficients(s))
         B = -rs / rr
         om_ref = -0.5 * (1.0 - B)  # Ω(0) = −γ̇/2 (1 − B cos 0)
