@@ -106,3 +106,28 @@ def test_modes_and_bad_input() -> None:
         sd.System(fibers=[sd.Fiber(3)], body_correction="pairwise")
     st = sd.solve(sd.System(fibers=[sd.Fiber(3, angle=0.2)]), body_correction="none")
     assert st.fiber_omega[0] == _omega(3, 2.0, 0.2, "none").fiber_omega[0]
+
+
+def test_toml_key_reaches_the_system() -> None:
+    """``[solver] body_correction`` selects the mode; a bad value names the choices."""
+    from sd.runs.config import config_from_dict
+
+    base = {"fibers": [{"n_spheres": 3, "center": [0.0, 0.0]}],
+            "time": {"t_end": 1.0, "dt": 0.5}}
+    assert config_from_dict(base).build_system().body_correction == "exact"
+    doc = dict(base, solver={"body_correction": "nearest"})
+    assert config_from_dict(doc).build_system().body_correction == "nearest"
+    with pytest.raises(ValueError, match="body_correction"):
+        config_from_dict(dict(base, solver={"body_correction": "pairs"}))
+
+
+def test_wall_force_viscosity_counts_the_correction() -> None:
+    """Between smooth planes the wall-force η_r and the particle-stress η_r are the same
+    momentum (the reciprocal identity of sd.boundaries.planes): with the correction's
+    stresslet in η_S, its multipoles must be in the wall force too (1e-10: round-off)."""
+    walls = sd.Walls(gap=40.0, speed=1.0, model="plane")
+    for theta in (0.0, 0.7):
+        st = sd.solve(sd.System(fibers=[sd.Fiber(4, center=(0.0, 12.0), angle=theta)],
+                                walls=walls))
+        assert abs((st.viscosity - 1.0) - (st.viscosity_stresslet - 1.0)) <= 1e-10 * abs(
+            st.viscosity_stresslet - 1.0) + 1e-14
