@@ -72,12 +72,8 @@ def _code_lines(path: Path) -> list[str]:
 def test_solver_and_integrators_name_no_boundary_model(name: str) -> None:
     """Fails when a boundary-model branch (``walls``, ``model == "plane"``, ``lees_edwards``,
     the box) is written back into the solver or the time integration instead of the model's
-    module.  The paper's scheme may pass the system's own ``walls``/``box`` on to its
-    free-sphere copy (the public constructor), nothing else."""
+    module."""
     hits = [line for line in _code_lines(SD / name) if _MODEL_WORDS.search(line)]
-    if name == "dynamics/penalty.py":
-        hits = [h for h in hits if "box=system.box, walls=system.walls" not in h
-                and "flow=None if system.walls is not None" not in h]
     assert hits == []
 
 

@@ -104,7 +104,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
@@ -229,13 +229,10 @@ class PaperScheme:
         # the free-sphere copy: touching spheres of a fiber are now different bodies, so the
         # overlap check must allow contact (min_gap 0); overlaps between different original
         # bodies are checked on the original system after every step
-        self.free = System(
-            spheres=[Sphere(center=(float(p[0]), float(p[1]))) for p in x],
-            flow=None if system.walls is not None else system.flow,
-            box=system.box, walls=system.walls, monolayer=system.monolayer, min_gap=0.0,
-            lubrication_cutoff=system.lubrication_cutoff,
-            lubrication_floor=system.lubrication_floor,
-            ewald_tolerance=system.ewald_tolerance)
+        self.free = replace(
+            system, fibers=(), spheres=tuple(Sphere(center=(float(p[0]), float(p[1])))
+                                             for p in x),
+            min_gap=0.0, repulsion=None, body_correction="none")
         n_all = self.n + system.boundary.n_prescribed_spheres
         self._threads = (6 if system.monolayer else 11) * n_all
 
