@@ -372,7 +372,8 @@ RECORDED: dict[tuple[str, str], tuple[str, str]] = {
         "bodies at one φ (≤ 0.14)"),
     ("ar-fades", "quick"): (
         "not reproduced", "the spread between bodies relative to η_r − 1 stays ~0.3 from "
-        "φ = 0.1 to 0.3: in this whole-gap cell η_r − 1 is dominated by bodies inside the "
+        "φ = 0.1 to 0.3 (0.29–0.31 ± 0.02–0.05 at both φ, pairwise and exact-body fibers "
+        "alike: no significant fading): in this whole-gap cell η_r − 1 is dominated by bodies inside the "
         "exact sphere-plane correction (gap < 4a; suspension_consistency), and at φ ≤ 0.3 "
         "the fibers have not aligned enough to close the gap"),
     ("start-high", "quick"): (
@@ -433,6 +434,23 @@ def fraction_claims(st: dict[str, Any]) -> list[Metric]:
     rise = min(pts[(a, phis[-1])]["eta"] - pts[(a, phis[0])]["eta"] for a in BODIES)
     excess = {phi: max(abs(pts[(a, phi)]["eta"] - 1.0) for a in BODIES) for phi in phis}
     rel = {phi: spread[phi] / excess[phi] if excess[phi] > 0 else math.nan for phi in phis}
+
+    def rel_err(phi: float) -> float:
+        # first-order error of spread/excess from the points' error bars (the spread's two
+        # ends and the largest excess are independent runs)
+        e = {a: pts[(a, phi)]["eta"] for a in BODIES}
+        hi, lo = max(e, key=e.get), min(e, key=e.get)
+        big = max(BODIES, key=lambda a: abs(e[a] - 1.0))
+        s_sp = math.hypot(pts[(hi, phi)]["eta_err"], pts[(lo, phi)]["eta_err"])
+        s_ex = pts[(big, phi)]["eta_err"]
+        return abs(rel[phi]) * math.hypot(s_sp / spread[phi], s_ex / excess[phi])
+
+    # the fading must be significant (z ≥ CLAIM_Z, as every other claim here), not a bare
+    # comparison of two noisy ratios
+    lo_phi, hi_phi = phis[0], phis[-1]
+    fades = _significant(rel[lo_phi] - rel[hi_phi], math.hypot(rel_err(lo_phi),
+                                                                 rel_err(hi_phi)),
+                         min(pts[(a, phi)]["n_independent"] for a in BODIES for phi in phis))
     table = "; ".join(f"φ={phi:g}: " + ", ".join(
         f"{_label(a)} {pts[(a, phi)]['eta']:.4f}±{pts[(a, phi)]['eta_err']:.2g}"
         for a in BODIES) for phi in phis)
@@ -443,9 +461,10 @@ def fraction_claims(st: dict[str, Any]) -> list[Metric]:
                else "not reproduced",
                f"smallest rise {rise:.4f} vs largest spread between bodies "
                f"{max(spread.values()):.4f}"),
-        _claim("ar-fades", st, "reproduced" if rel[phis[-1]] < rel[phis[0]]
-               else "not reproduced",
-               "spread / (η_r − 1): " + ", ".join(f"φ={phi:g} {rel[phi]:.3f}" for phi in phis)),
+        _claim("ar-fades", st, _outcome([fades]),
+               "spread / (η_r − 1): " + ", ".join(f"φ={phi:g} {rel[phi]:.3f} ± "
+                                                   f"{rel_err(phi):.3f}" for phi in phis)
+               + " (a fading must be significant at z ≥ 2)"),
     ]
 
 
