@@ -46,20 +46,24 @@ the observed order, :func:`reference.bem.richardson`; two levels: the finest val
 |q₁ − q₀|) and stored with :func:`reference.bem.tables._q` as ``{"value",
 "error_estimate", "order", "level_values", "extrapolated"}``.
 
-*Far field.*  At leading order in 1/d a free chain in shear is a point stresslet S (the one
-it exerts on the fluid); its disturbance u′_i = −(3/8π) x_i x_j x_k S_jk / r⁵ (Kim & Karrila
-1991, §2.2, μ = 1) at the other centroid, a distance d along n̂, has at θ = 0 the vorticity
-ω′_z = −(3/4π) S_xy/d³ and strain E′_xy = −(3/8π) S_xy/d³ (the terms with n̂·S·n̂ vanish
-for a chain at θ = 0 or π/2, where S is, by the symmetries above, dominated by S_xy), and a
+*Far field.*  At leading order in 1/d a free chain in shear is a point stresslet S (the
+solver's stresslet on the body, Kim & Karrila's convention, +20π/3 E for a sphere); its
+disturbance u′_i = −(3/8π) x_i x_j x_k S_jk / r⁵ (Kim & Karrila 1991, §2.2, μ = 1) at the
+other centroid, a distance d along n̂, has at θ = 0 the vorticity ω′_z = −(3/4π) S_xy/d³
+and strain E′_xy = −(3/8π) S_xy/d³.  (A single chain at θ = 0 in y e_x has only S_xy:
+the reflection x → −x with reversibility flips the sign of the diagonal components.)  A
 fore-aft symmetric body of revolution rotates with Ω_z = ω_z/2 + B (p × E·p)_z (Bretherton
-1962; B from Ω₁(0) = −γ̇(1 − B)/2 of the one-chain table), so
+1962; B from Ω₁(0) = −γ̇(1 − B)/2, Ω₁ the single chain), so
 
 .. math::  \Delta\Omega(0) = \Omega(0) - \Omega_1(0) \approx
            -\frac{3 (1 + B)}{8\pi}\,\frac{S_{xy}}{d^3} = -\Delta\Omega(\pi/2),
 
-with corrections of relative order (l/d)², l = (N − 1)s/2 + 1 the chain half-length.
-:func:`far_field` stores S_xy of the single free chain (level 1) and this estimate in the
-header for the large-gap test.
+with corrections of relative order (l/d)², l = (N − 1)s/2 + 1 the chain half-length
+(at N = 3, s = 2.05, d = 6: (l/d)² = 0.26, and the measured ΔΩ is half the point value:
+spreading source and receiver along the axis lowers the average of the kernel
+∂u′_y/∂x ∝ (1 − 5x²/r²)/r⁵, which changes sign at |x| = r/2).  :func:`far_field` stores
+S_xy of the single free chain (level 1) and this estimate in the header for the large-gap
+test.
 
 Run ``python -m reference.bem.two_chains --out reference/data/bem_two_chains.json``
 (single-threaded BLAS/numba); rows already present are kept, missing ones are computed
@@ -246,20 +250,27 @@ def two_chain_row(n_spheres: int, spacing: float, gap: float, theta: float,
 # ---------------------------------------------------------------------------------------
 def far_field(n_spheres: int = N_SPHERES, spacing: float = SPACING,
               level: int = 1) -> dict[str, Any]:
-    """Stresslet S_xy (exerted on the fluid) of the single free chain at θ = 0 (one level:
-    only a far-field estimate is made of it) and the point-stresslet coefficient
-    ΔΩ(0)·d³ = −3(1 + B) S_xy/(8π) with B = 1 + 2Ω₁(0) (module docstring)."""
+    """Stresslet S_xy of the single free chain at θ = 0 (one mesh level: only a far-field
+    estimate is made of it) and the point-stresslet coefficient
+    ΔΩ(0)·d³ = −3(1 + B) S_xy/(8π) with B = 1 + 2Ω₁(0) (module docstring).
+
+    S is the symmetric first moment of the traction the fluid exerts on the body (the
+    solver's ``S``; Kim & Karrila's stresslet, +20π/3 E for a sphere), whose disturbance
+    is u′_i = −(3/8π) x_i x_j x_k S_jk / r⁵ (the Taylor expansion of the single layer
+    −(1/8π)∫G·f dS)."""
     cen = chain_centers(n_spheres, spacing, 0.0)
     res = rigid_in_shear(sphere_meshes(cen, level, False), cen.mean(axis=0), False)
-    s_xy = -float(res["S"][0, 1])      # the solver's S is on the body: minus that on fluid
+    s_xy = float(res["S"][0, 1])
     om = float(res["U"][2])
     b = 1.0 + 2.0 * om
     return {"N": int(n_spheres), "s": float(spacing), "level": int(level),
-            "S_xy_on_fluid": s_xy, "omega_single_level": om, "B": b,
+            "S_xy": s_xy, "omega_single_level": om, "B": b,
             "delta_omega_0_times_d3": -3.0 * (1.0 + b) * s_xy / (8.0 * math.pi),
             "half_length": 0.5 * (n_spheres - 1) * spacing + 1.0,
             "formula": "ΔΩ(0) = Ω(0) − Ω_single(0) ≈ −3(1 + B) S_xy/(8π d³) = −ΔΩ(π/2); "
-                       "relative corrections O((l/d)²), l the chain half-length"}
+                       "u′_i = −(3/8π) x_i x_j x_k S_jk/r⁵ with S the stresslet on the "
+                       "body (solver convention = Kim & Karrila's); relative corrections "
+                       "O((l/d)²), l the chain half-length"}
 
 
 def header(levels: tuple[int, ...] = LEVELS,
@@ -331,7 +342,7 @@ def generate(out: Path, gaps: Iterable[float] = GAPS, levels: tuple[int, ...] = 
     each gap; rows already in ``out`` are kept.  ``budget_s``: start no new gap after it."""
     old = json.loads(out.read_text()) if out.exists() else None
     far = old["header"].get("far_field") if old else None
-    if far is None:
+    if far is None or "S_xy" not in far:
         far = far_field()
     data: dict[str, Any] = {"header": header(levels, far), "rows": old["rows"] if old else []}
     if old:
@@ -357,6 +368,17 @@ def generate(out: Path, gaps: Iterable[float] = GAPS, levels: tuple[int, ...] = 
         log(f"gap {gap:g}: {rows[0]['wall_time_s']:.0f} s "
             f"({time.perf_counter() - t0:.0f} s total)")
     return data
+
+
+def refresh_header(out: Path) -> None:
+    """Rewrite the header of ``out`` with the current code's (rows untouched; the far-field
+    block recomputed; the old header's provenance goes to ``previous_runs``)."""
+    old = json.loads(out.read_text())
+    levels = tuple(old["header"]["levels"]["default"])
+    data = {"header": header(levels, far_field()), "rows": old["rows"]}
+    data["header"]["previous_runs"] = old["header"].get("previous_runs", []) + [
+        {k: old["header"].get(k) for k in ("git_commit", "date", "machine")}]
+    _write(out, data)
 
 
 # ---------------------------------------------------------------------------------------
@@ -392,7 +414,12 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--gaps", type=float, nargs="+", default=list(GAPS))
     ap.add_argument("--levels", type=int, nargs="+", default=list(LEVELS))
     ap.add_argument("--budget", type=float, default=None, help="wall-time budget (s)")
+    ap.add_argument("--header-only", action="store_true",
+                    help="rewrite the header of --out with the current code and exit")
     a = ap.parse_args(argv)
+    if a.header_only:
+        refresh_header(a.out)
+        return
     generate(a.out, a.gaps, tuple(a.levels), a.budget,
              log=lambda m: print(f"[{time.strftime('%H:%M:%S')}] {m}", flush=True))
 
