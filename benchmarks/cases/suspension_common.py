@@ -374,8 +374,9 @@ RECORDED: dict[tuple[str, str], tuple[str, str]] = {
         "not reproduced", "the spread between bodies relative to η_r − 1 stays ~0.3 from "
         "φ = 0.1 to 0.3 (0.29–0.31 ± 0.02–0.05 at both φ, pairwise and exact-body fibers "
         "alike: no significant fading): in this whole-gap cell η_r − 1 is dominated by "
-        "bodies inside the exact sphere-plane correction (gap < 4a; suspension_consistency), and at φ ≤ 0.3 "
-        "the fibers have not aligned enough to close the gap"),
+        "bodies inside the exact sphere-plane correction (gap < 4a; "
+        "suspension_consistency), and at φ ≤ 0.3 the fibers have not aligned enough to "
+        "close the gap"),
     ("start-high", "quick"): (
         "partly reproduced", "a_r = 4 starts higher at φ = 0.3 (1.498 vs steady 1.470 ± "
         "0.010); a_r = 2 does not (1.393 vs 1.389 ± 0.005): its random start relaxes within "
