@@ -74,3 +74,24 @@ def before_after(case: dict[str, Any]) -> str:
                        f"{a['eta_s']:.4f} ± {a['eta_s_err']:.4f} | {b['eta_s']:.4f} ± "
                        f"{b['eta_s_err']:.4f} |")
     return "\n".join(out)
+
+
+@section_text_for("two_fibers_bem")
+def two_fibers_table(case: dict[str, Any]) -> str:
+    """Two fibers side by side: SD pairwise and SD + exact body against the BEM."""
+    d = case["data"]
+    out = ["**Two fibers side by side (N = 3, s = 2.05) against the BEM**: relative errors "
+           "of body 0's Ω and of its centroid velocity (U along the flow at θ = 0, V across it "
+           "at θ = π/2):", "",
+           "| gap | θ | Ω BEM | ε_Ω pairwise | ε_Ω exact body | velocity | ε pairwise "
+           "| ε exact body |", "|---|---|---|---|---|---|---|---|"]
+    for r in d["rows"]:
+        q = "U" if "U" in r else "V"
+        th = "0" if r["theta"] < 0.1 else "π/2"
+        out.append(f"| {r['gap']:g} | {th} | {r['omega']['bem']:.6f} | "
+                   f"{r['omega']['eps_none']:+.3%} | {r['omega']['eps_exact']:+.3%} | {q} = "
+                   f"{r[q]['bem']:.5f} | {r[q]['eps_none']:+.3%} | {r[q]['eps_exact']:+.3%} |")
+    worse = d.get("not_smaller") or []
+    out += ["", "The corrected error is smaller than the pairwise one everywhere." if not worse
+            else "Not smaller with the correction: " + ", ".join(worse) + "."]
+    return "\n".join(out)
