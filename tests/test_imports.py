@@ -83,3 +83,22 @@ def test_source_guard_catches_a_lazy_import(tmp_path: Path) -> None:
     f.write_text("import math\n\ndef g():\n    from sd.farfield.mobility import BASIS\n    return "
     "BASIS\n")
     assert "sd" in _imported_roots(f)
+
+
+def test_no_source_file_is_git_ignored() -> None:
+    """Every ``.py``/``.json``/``.csv`` file of the packages is tracked, none hidden by a
+    ``.gitignore`` pattern (``runs/`` once ignored ``sd/runs/``: a clean clone then lacked
+    modules that the working tree had).  Skipped outside a git checkout."""
+    import shutil
+    import subprocess
+
+    root = Path(__file__).resolve().parents[1]
+    if shutil.which("git") is None or not (root / ".git").exists():
+        pytest.skip("not a git checkout")
+    out = subprocess.run(["git", "-C", str(root), "ls-files", "--others", "--ignored",
+                          "--exclude-standard", "--", "sd", "reference", "benchmarks",
+                          "report", "tests", "docs", "examples"],
+                         capture_output=True, text=True, timeout=60).stdout.split()
+    hidden = [p for p in out if p.endswith((".py", ".json", ".csv", ".toml", ".md"))
+              and "__pycache__" not in p]
+    assert hidden == []
