@@ -95,10 +95,12 @@ def test_no_source_file_is_git_ignored() -> None:
     root = Path(__file__).resolve().parents[1]
     if shutil.which("git") is None or not (root / ".git").exists():
         pytest.skip("not a git checkout")
-    out = subprocess.run(["git", "-C", str(root), "ls-files", "--others", "--ignored",
-                          "--exclude-standard", "--", "sd", "reference", "benchmarks",
-                          "report", "tests", "docs", "examples"],
-                         capture_output=True, text=True, timeout=60).stdout.split()
+    out = []
+    for which in ("--others", "--cached"):  # untracked and ignored; tracked but matching
+        out += subprocess.run(["git", "-C", str(root), "ls-files", which, "--ignored",
+                               "--exclude-standard", "--", "sd", "reference", "benchmarks",
+                               "report", "tests", "docs", "examples"],
+                              capture_output=True, text=True, timeout=60).stdout.split()
     hidden = [p for p in out if p.endswith((".py", ".json", ".csv", ".toml", ".md"))
               and "__pycache__" not in p]
     assert hidden == []
