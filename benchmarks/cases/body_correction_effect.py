@@ -96,7 +96,9 @@ def body_correction_effect(ctx: RunContext) -> CaseResult:
                 rec = {"cell": cell, "a_r": n, "L2l": l2l}
                 for mode in MODES:
                     x0 = 0.0 if cell == "plane" else 0.5 * walls.length  # inside the cell
-                    rec[mode] = fixed_height_period(walls, n, yc, nth, mode, x0)["T"]
+                    # γ̇T: the row cell's time unit is a/U (γ̇ = 2U/H), the plane's 1/γ̇
+                    rec[mode] = walls.shear_rate * fixed_height_period(
+                        walls, n, yc, nth, mode, x0)["T"]
                 near.append(rec)
                 metrics.append(info_metric(
                     f"{cell} a_r={n} L/2l={l2l:g}: T exact body / T pairwise", rec["exact"],
