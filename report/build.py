@@ -116,7 +116,7 @@ def compress_reason(r: str, labels: dict[str, str]) -> str:
 
 #: most metric rows shown per case: a case with more shows its failures and its tightest
 #: checks (largest |error| / tolerance), and says how many passing rows it left out
-MAX_ROWS = 20
+MAX_ROWS = 16
 
 
 def _tightness(m: dict[str, Any]) -> float:

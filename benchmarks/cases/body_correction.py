@@ -111,7 +111,7 @@ def body_correction_bem(ctx: RunContext) -> CaseResult:
                         float(S0[0, 1]), sxy_exact, 1e-6, kind="consistency",
                         reason="sd against sd: the solver adds ΔS to the body stresslet "
                         "(particle sign); 1e-6 is the exact body's accuracy"))
-            else:
+            elif ctx.suite != "quick":  # quick: the per-mode maxima below and the figure
                 metrics.append(info_metric(f"{mode}: period error ε_T ({lab})", eT,
                                            absolute=True,
                                            reason=f"the {mode!r} alternative against the BEM"))

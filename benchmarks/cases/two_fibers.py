@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from benchmarks.registry import CaseResult, Metric, RunContext, info_metric, register
+from benchmarks.registry import CaseResult, Metric, RunContext, register
 
 BEM_FLOOR = 5e-5
 BEM_FACTOR = 2.0
@@ -64,23 +64,25 @@ def two_fibers_bem(ctx: RunContext) -> CaseResult:
         lab = f"gap={gap:g},θ={'0' if th < 0.1 else 'π/2'}"
         got = {m: _sd(row, m) for m in ("exact", "none")}
         rec: dict[str, Any] = {"gap": gap, "theta": th}
+        excess = []  # per quantity: |ε_exact| − |ε_none| − the BEM allowance
         for q, i in (("omega", 0), ("U", 1), ("V", 2)):
             if (q == "U" and th > 0.1) or (q == "V" and th < 0.1):
                 continue  # the velocity that vanishes by symmetry at this θ
             ref = b[q]["value"]
             allow = BEM_FACTOR * b[q]["error_estimate"] / abs(ref) + BEM_FLOOR
             err = {m: got[m][i] / ref - 1.0 for m in got}
-            rec[q] = {"bem": ref, **{f"eps_{m}": e for m, e in err.items()}}
-            metrics.append(info_metric(f"{q} ({lab}): SD + exact body vs BEM", got["exact"][i],
-                                       ref, reason=f"pairwise SD: {err['none']:+.3%}"))
-            metrics.append(Metric(
-                f"{q} ({lab}): |ε| exact body − |ε| pairwise", abs(err["exact"])
-                - abs(err["none"]), 0.0, allow, bound=True, absolute=True,
-                reason="the correction must not make SD worse than pairwise SD between "
-                "interacting bodies (≤ 0 within the BEM allowance: 2 × the row's estimate "
-                f"+ the {BEM_FLOOR:g} floor)"))
+            rec[q] = {"bem": ref, "allowance": allow,
+                      **{f"eps_{m}": e for m, e in err.items()}}
+            excess.append(abs(err["exact"]) - abs(err["none"]) - allow)
             if abs(err["exact"]) > abs(err["none"]):
                 worse.append(f"{q} at {lab}")
+        # one check per row (the errors themselves are the report's table)
+        metrics.append(Metric(
+            f"({lab}) max over Ω and the velocity of |ε| exact body − |ε| pairwise − "
+            "allowance", max(excess), 0.0, 0.0, bound=True, absolute=True,
+            reason="the correction must not make SD worse than pairwise SD between "
+            "interacting bodies (≤ 0 after the BEM allowance: 2 × the row's estimate + the "
+            f"{BEM_FLOOR:g} floor)"))
         rows.append(rec)
         ctx.progress(f"{lab}: ε_Ω exact {rec['omega']['eps_exact']:+.2e}, pairwise "
                      f"{rec['omega']['eps_none']:+.2e}")
