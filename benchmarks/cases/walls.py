@@ -154,11 +154,17 @@ def wall_cell_z(ctx: RunContext) -> CaseResult:
 )
 def wall_cell_empty(ctx: RunContext) -> CaseResult:
     """η_r of the empty cell at several times and the probe profile against Couette."""
+    from sd.boundaries.rows import empty_cell_torque
+
     w = sd.Walls()
-    etas = []
+    etas, dtq = [], []
     for t in (0.0, 0.25, 0.7):
         st = solve_configuration(sd.System(walls=w), np.zeros((0, 2)), np.zeros(0), True, t=t)
         etas.append(st.viscosity)
+        # scale: the moment of the wall shear force over one sphere spacing (the empty
+        # cell's torques themselves vanish to round-off here)
+        scale = float(np.abs(st.wall_force[:, 0]).max()) * w.spacing
+        dtq.append(float(np.abs(st.wall_torque - empty_cell_torque(w, t)).max()) / scale)
     ys = np.linspace(1.5, w.gap - 1.5, 21)
     probe = np.array([_probe(w, y) for y in ys])
     couette = w.couette(ys)
@@ -169,6 +175,13 @@ def wall_cell_empty(ctx: RunContext) -> CaseResult:
                    0.0, 1e-10, absolute=True,
                    reason="consistency of the solver's wall-force path with the dedicated "
                    "particle-free solve; round-off of 480-row dense solves"),
+            Metric("max |T_wall − T_empty| / (F_x spacing) (t = 0, 0.25, 0.7)", max(dtq), 0.0,
+                   1e-10, absolute=True, kind="consistency",
+                   reason="sd against sd: the solver's wall torque about the rows' centre "
+                   "lines (CONVENTIONS.md) against the dedicated particle-free solve, which "
+                   "places its reference points independently; round-off, relative to the "
+                   "moment of the wall force over one spacing (a reference point moved by "
+                   "δy changes the torque by δy F_x)"),
             Metric("probe at mid-gap U/U_wall", mid, 0.0, 1e-12, absolute=True,
                    reason="exact: the cell is invariant under rotation by π about a mid-gap "
                    "point (rows aligned at t = 0), which reverses the probe's velocity"),
