@@ -131,3 +131,22 @@ def test_wall_force_viscosity_counts_the_correction() -> None:
                                 walls=walls))
         assert abs((st.viscosity - 1.0) - (st.viscosity_stresslet - 1.0)) <= 1e-10 * abs(
             st.viscosity_stresslet - 1.0) + 1e-14
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("n", "s"), [(3, 2.05), (4, 2.5)])
+def test_corrected_stresslet_vs_direct_bem(n: int, s: float) -> None:
+    """The corrected free chain's body stresslet S_xy at θ = 0 against a direct BEM solve
+    (levels 1–3, Richardson): within the BEM's Richardson step plus its accuracy floor,
+    far inside the issue's 0.5 %.  Measured: +1.3e-5 (N = 3, s = 2.05) and +6.3e-6 (N = 4,
+    s = 2.5); pairwise SD misses by +1.3 % and +0.78 %."""
+    from reference.bem.problems import chain_centers, richardson, rigid_in_shear, sphere_meshes
+
+    vals = []
+    for lv in (1, 2, 3):
+        cen = chain_centers(n, s, 0.0, (0.0, 0.0))
+        res = rigid_in_shear(sphere_meshes(cen, lv, False), cen.mean(axis=0), False, 1.0)
+        vals.append(float(res["S"][0, 1]))  # the fluid's stresslet on the body (State's sign)
+    ref = richardson(vals)
+    got = float(_omega(n, s, 0.0).body_stresslet[0][0, 1])
+    assert abs(got - ref.value) <= ref.error_estimate + BEM_FLOOR * abs(ref.value) + 1e-6
