@@ -91,6 +91,7 @@ def sd_isolated_resistance(n_spheres: int, spacing: float, lubrication: bool, cu
                            floor: float, mode: str = "exact") -> np.ndarray:
     """SD's grand resistance of the chain alone (11 × 11, body frame, about its centroid):
     Σᵀ (M∞⁻¹ + L) Σ with the unbounded far field and the pair lubrication of ``mode``."""
+    from sd.dynamics.assembly import add_pair_blocks
     from sd.farfield.mobility import grand_mobility
     from sd.nearfield.lubrication import global_indices, lubrication_pairs
 
@@ -104,9 +105,7 @@ def sd_isolated_resistance(n_spheres: int, spacing: float, lubrication: bool, cu
         keep = keep_pairs(mode, pairs, lambda: np.zeros(n_spheres, dtype=np.int64))
         if keep is not None:
             pairs, blocks = pairs[keep], blocks[keep]
-        loc = global_indices(pairs, n_spheres)
-        for p in range(len(pairs)):
-            R[np.ix_(loc[p], loc[p])] += blocks[p]
+        add_pair_blocks(R, global_indices(pairs, n_spheres), blocks)
     S = _rigid_map(x)
     out = S.T @ R @ S
     return 0.5 * (out + out.T)
@@ -208,18 +207,12 @@ class BodyTerms:
             kin[j], strain[j] = f[:nk], f[nk:]
         return kin, strain
 
-    def stresslets(self, q: np.ndarray) -> np.ndarray:
+    @staticmethod
+    def stresslets(strain: np.ndarray) -> np.ndarray:
         """The correction's particle stresslets (m, 3, 3) (Batchelor's sign: minus the one
-        exerted on the fluid) at body velocities ``q``."""
-        nk = self.nk
-        out = np.zeros((len(self.bodies), 3, 3))
-        comps = [0, 1, 2] if nk == 3 else [0, 1, 2, 3, 4]
-        for j, b in enumerate(self.bodies):
-            D, w = self.delta[j], self.w[j]
-            v = q[nk * b : nk * b + nk] + w[:nk]
-            s_fluid = D[nk:, :nk] @ v + D[nk:, nk:] @ w[nk:]
-            out[j] = -np.einsum("m,mij->ij", s_fluid, BASIS[comps])
-        return out
+        exerted on the fluid) from the strain rows of :meth:`on_fluid`."""
+        comps = np.arange(strain.shape[1])  # the active BASIS components, in order
+        return -np.einsum("km,mij->kij", strain, BASIS[comps])
 
 
 def body_terms(system: object, x: np.ndarray, centers: np.ndarray, body: np.ndarray,

@@ -37,7 +37,7 @@ if TYPE_CHECKING:
     from sd.bodies.system import Fiber, SimpleShear, Sphere, System
     from sd.dynamics.state import State
 
-__all__ = ["Boundary", "Prescribed", "SolveContext", "WallOverlap"]
+__all__ = ["Boundary", "Prescribed", "SolveContext", "WallOverlap", "grand_flow"]
 
 
 @dataclass
@@ -100,6 +100,17 @@ class SolveContext:
     #: (centroids (m, 3), force and torque rows (m, nk), stresslet rows (m, ·) in BASIS)
     body_multipoles: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
     extra: dict = field(default_factory=dict)
+
+
+def grand_flow(u: np.ndarray, shear: SimpleShear) -> np.ndarray:
+    """The 11 n grand-layout vector [u (3n) | Ω (3n) | E in BASIS (5n)] of the velocities
+    ``u`` (n, 3) with the rotation and strain of the simple shear ``shear``."""
+    n = u.shape[0]
+    full = np.zeros(11 * n)
+    full[: 3 * n] = u.ravel()
+    full[3 * n : 6 * n] = np.tile(shear.omega, n)
+    full[6 * n :] = np.tile(np.einsum("mij,ij->m", BASIS, shear.strain), n)
+    return full
 
 
 class Boundary:
@@ -169,13 +180,7 @@ class Boundary:
     def ambient(self, x: np.ndarray) -> np.ndarray:
         """The imposed flow at the sphere centres ``x`` (n, 3) in the 11 n grand layout
         [u∞ (3n) | Ω∞ (3n) | E∞ in :data:`sd.farfield.mobility.BASIS` (5n)]."""
-        n = x.shape[0]
-        flow = self.flow
-        full = np.zeros(11 * n)
-        full[: 3 * n] = self.ambient_velocity(x).ravel()
-        full[3 * n : 6 * n] = np.tile(flow.omega, n)
-        full[6 * n :] = np.tile(np.einsum("mij,ij->m", BASIS, flow.strain), n)
-        return full
+        return grand_flow(self.ambient_velocity(x), self.flow)
 
     def undisturbed_flow(self, x: np.ndarray) -> np.ndarray:
         """The flow at the points ``x`` (n, 3) without the bodies, in the layout of

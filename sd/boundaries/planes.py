@@ -56,6 +56,7 @@ from sd.boundaries.walls import (
     PlaneWall,
     Walls,
     check_gap_bodies,
+    couette_wall_shares,
     gap_overlap,
     plane_resistance,
     wall_shear_stress,
@@ -212,10 +213,8 @@ def plane_wall_force(walls, y: np.ndarray, F: np.ndarray, T_z: np.ndarray,
         out[0] = F.sum(axis=0)
         return out
     H = walls.gap
-    e3 = 1.0 / (math.sqrt(2.0) * H)  # |ê| in the b3 coordinate: (xy + yx)/(2H) → √2/(2H)
     base = 2.0 * walls.speed * walls.area / H
-    lower = np.sum(F[:, 0] * (1.0 - y / H) + T_z / (2.0 * H) - s3 * e3)
-    upper = np.sum(F[:, 0] * (y / H) - T_z / (2.0 * H) + s3 * e3)
+    lower, upper = couette_wall_shares(y, F[:, 0], T_z, s3, H)
     out[0, 0] = base + lower
     out[1, 0] = -base + upper
     return out

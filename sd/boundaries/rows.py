@@ -30,11 +30,12 @@ import numpy as np
 import scipy.linalg as sla
 
 from sd.bodies.rigid import active_index, constraint_matrix
-from sd.boundaries.base import Boundary, Prescribed, SolveContext, WallOverlap
+from sd.boundaries.base import Boundary, Prescribed, SolveContext, WallOverlap, grand_flow
 from sd.boundaries.box import ewald_far_field
 from sd.boundaries.walls import (
     Walls,
     check_gap_bodies,
+    couette_wall_shares,
     gap_overlap,
     plane_resistance,
     taper,
@@ -42,7 +43,6 @@ from sd.boundaries.walls import (
 )
 from sd.dynamics.assembly import apply_pair_blocks, sphere_rows
 from sd.dynamics.linalg import blas_threads, spd_factor_solve
-from sd.farfield.mobility import BASIS
 
 if TYPE_CHECKING:
     from sd.bodies.system import Fiber, SimpleShear, Sphere, System
@@ -163,10 +163,8 @@ def _correction_reaction(multipoles: tuple[np.ndarray, np.ndarray, np.ndarray],
     same proportions (1 − y/H, y/H); no torque)."""
     X, kin, strain = multipoles
     y = X[:, 1]
-    e3 = 1.0 / (math.sqrt(2.0) * H)
     out = np.zeros((2, 3))
-    out[0, 0] = np.sum(kin[:, 0] * (1.0 - y / H) + kin[:, 2] / (2.0 * H) - strain[:, 2] * e3)
-    out[1, 0] = np.sum(kin[:, 0] * (y / H) - kin[:, 2] / (2.0 * H) + strain[:, 2] * e3)
+    out[0, 0], out[1, 0] = couette_wall_shares(y, kin[:, 0], kin[:, 2], strain[:, 2], H)
     out[0, 1] = np.sum(kin[:, 1] * (1.0 - y / H))
     out[1, 1] = np.sum(kin[:, 1] * (y / H))
     return out
@@ -269,13 +267,9 @@ class RowCell(Boundary):
 
     def undisturbed_flow(self, x: np.ndarray) -> np.ndarray:
         """The nominal Couette flow between the walls (u = U(2y/H − 1), γ̇ = 2U/H)."""
-        n = x.shape[0]
-        shear = type(self.shear)(self.walls.shear_rate)
-        full = np.zeros(11 * n)
-        full[: 3 * n : 3] = self.walls.couette(x[:, 1])
-        full[3 * n : 6 * n] = np.tile(shear.omega, n)
-        full[6 * n :] = np.tile(np.einsum("mij,ij->m", BASIS, shear.strain), n)
-        return full
+        u = np.zeros_like(x, dtype=float)
+        u[:, 0] = self.walls.couette(x[:, 1])
+        return grand_flow(u, type(self.shear)(self.walls.shear_rate))
 
     def mobility(self, x: np.ndarray, components: np.ndarray, monolayer: bool,
                  t: float) -> np.ndarray:

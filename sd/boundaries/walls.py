@@ -67,6 +67,7 @@ __all__ = [
     "check_gap_bodies",
     "gap_overlap",
     "wall_shear_stress",
+    "couette_wall_shares",
 ]
 
 #: Default thickness of the pure-fluid layer below the lower wall (units of a), from the
@@ -373,6 +374,18 @@ def gap_overlap(walls: Walls, y: np.ndarray, min_gap: float) -> WallOverlap | No
         i, f"sphere {i} at y = {y[i]:.6g} overlaps a wall plane: sphere centres must lie in "
         f"[{1 + min_gap:g}, {gap - 1 - min_gap:g}] (radius 1 + System.min_gap from y = 0 "
         f"and y = H = {gap:g})", float(min(y[i], gap - y[i])))
+
+
+def couette_wall_shares(y: np.ndarray, F_x: np.ndarray, T_z: np.ndarray, s3: np.ndarray,
+                        H: float) -> tuple[float, float]:
+    """The excess x force on the lower and the upper plane (y = 0, H) of forces ``F_x``,
+    torques ``T_z`` and stresslet e₃ coordinates ``s3`` exerted on the fluid at heights
+    ``y``, by the reciprocal theorem with the auxiliary Couette flows of one plane moving
+    (:mod:`sd.boundaries.planes`): Σ_i [F_i·û(y_i) + T_i·ω̂ + S_i:ê]."""
+    e3 = 1.0 / (math.sqrt(2.0) * H)  # |ê| in the b3 coordinate: (xy + yx)/(2H) → √2/(2H)
+    lower = np.sum(F_x * (1.0 - y / H) + T_z / (2.0 * H) - s3 * e3)
+    upper = np.sum(F_x * (y / H) - T_z / (2.0 * H) + s3 * e3)
+    return float(lower), float(upper)
 
 
 def wall_shear_stress(walls: Walls, wall_force: np.ndarray) -> float:

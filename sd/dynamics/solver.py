@@ -333,7 +333,10 @@ def solve_at(
     d = x[:n_m] - c3[body[:n_m]]
     body_s = body_moment(stresslet[:n_m], d, f_on, body[:n_m], nb)
     if bt is not None:
-        body_s[bt.bodies] += bt.stresslets(q)
+        # what the corrections exert on the fluid: their stresslets join the bodies', and
+        # the boundary model passes all of it on to the walls (ctx.body_multipoles)
+        bt_kin, bt_strain = bt.on_fluid(q)
+        body_s[bt.bodies] += bt.stresslets(bt_strain)
     nf = len(system.fibers)
     # kinematic rows: [U of every sphere (2 or 3 each) | Ω of every sphere (Ωz, or 3)]
     du, dw = (2, 1) if mono else (3, 3)
@@ -357,7 +360,7 @@ def solve_at(
     # dipole of a fiber's spheres, and the repulsion's), for the models' stress theorems
     ctx.f, ctx.q, ctx.P = f, q, P
     if bt is not None:
-        ctx.body_multipoles = (bt.centers, *bt.on_fluid(q))
+        ctx.body_multipoles = (bt.centers, bt_kin, bt_strain)
     ctx.stress_xy = float(body_s[:, 0, 1].sum()) + _repulsion_stress_xy(
         x[:n_m], body[:n_m], centers[:nb], repulsion)
     bnd.observe(ctx, state)
