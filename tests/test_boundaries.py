@@ -20,6 +20,7 @@ import sd
 from sd.boundaries import MODELS, resolve
 from sd.boundaries.box import PeriodicBox
 from sd.boundaries.lees_edwards import LeesEdwards
+from sd.boundaries.periodic_planes import PeriodicPlanes
 from sd.boundaries.planes import Planes
 from sd.boundaries.rows import RowCell
 from sd.boundaries.unbounded import Unbounded
@@ -33,7 +34,8 @@ SD = ROOT / "sd"
     ({"box": sd.Box(20, 20, 20)}, PeriodicBox),
     ({"box": sd.Box(20, 20, 20), "flow": sd.SimpleShear(1.0)}, LeesEdwards),
     ({"walls": sd.Walls(gap=20.0, length=20.0)}, RowCell),
-    ({"walls": sd.Walls(gap=20.0, length=20.0, model="plane")}, Planes),
+    ({"walls": sd.Walls(gap=20.0, model="plane")}, Planes),
+    ({"walls": sd.Walls(gap=20.0, length=20.0, model="plane")}, PeriodicPlanes),
     ({"walls": sd.PlaneWall(shear_rate=1.0)}, Planes),
 ])
 def test_each_configuration_resolves_to_one_model(kwargs: dict, model: type) -> None:

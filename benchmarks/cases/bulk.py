@@ -66,7 +66,7 @@ def suspension_bulk_vs_walls(ctx: RunContext) -> CaseResult:
         res["rows_thick_layer"] = _run(
             sd.System(fibers=base.fibers, spheres=base.spheres, walls=thick, repulsion=rep),
             strain, dt, g)
-        plane = sd.Walls(gap=H, length=Lx, model="plane")
+        plane = sd.Walls(gap=H, length=Lx, depth=walls.depth, model="plane")  # periodic
         res["plane"] = _run(
             sd.System(fibers=base.fibers, spheres=base.spheres, walls=plane, repulsion=rep),
             strain, dt, g)

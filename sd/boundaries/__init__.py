@@ -9,6 +9,8 @@ The solver and the integrators only ever talk to that object.
 model                  System                                   module
 =====================  =======================================  ===========================
 the paper's row cell   ``walls=sd.Walls(...)``                  :mod:`sd.boundaries.rows`
+periodic planes        ``walls=sd.Walls(..., model="plane",     :mod:`sd.boundaries.periodic_planes`
+                       length=Lx, depth=Lz)``
 smooth planes          ``walls=sd.Walls(..., model="plane")``,  :mod:`sd.boundaries.planes`
                        ``walls=sd.PlaneWall(...)``
 Lees–Edwards cell      ``box=sd.Box(...)``, ``flow`` shear > 0  :mod:`sd.boundaries.lees_edwards`
@@ -26,7 +28,7 @@ from collections.abc import Callable
 from types import ModuleType
 from typing import TYPE_CHECKING
 
-from sd.boundaries import box, lees_edwards, planes, rows, unbounded
+from sd.boundaries import box, lees_edwards, periodic_planes, planes, rows, unbounded
 from sd.boundaries.base import Boundary
 
 if TYPE_CHECKING:
@@ -60,5 +62,5 @@ def resolve(system: System) -> Boundary:
 
 
 # the models, most specific first
-for _module in (rows, planes, lees_edwards, box, unbounded):
+for _module in (rows, periodic_planes, planes, lees_edwards, box, unbounded):
     register(_module)

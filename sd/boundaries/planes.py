@@ -332,8 +332,10 @@ NAME = "smooth planes"
 
 
 def applies(system: System) -> bool:
-    """Whether ``system``'s fields describe this model."""
-    return system.walls is not None and system.walls.model == "plane"
+    """Whether ``system``'s fields describe this model: planes without a period (a periodic
+    cell, ``length`` given, is :mod:`sd.boundaries.periodic_planes`)."""
+    w = system.walls
+    return w is not None and w.model == "plane" and not getattr(w, "periodic", False)
 
 
 def build(system: System) -> Planes:

@@ -60,6 +60,8 @@ __all__ = [
     "MODELS",
     "DEFAULT_FLUID_LAYER",
     "DEFAULT_DEPTH",
+    "DEFAULT_LENGTH",
+    "NominalLength",
     "WALL_CUTOFF",
     "WALL_INNER",
     "plane_resistance",
@@ -75,6 +77,18 @@ __all__ = [
 DEFAULT_FLUID_LAYER = 40.0
 #: Default z period of the cell (units of a), see the ``wall_cell_z`` case.
 DEFAULT_DEPTH = 8.0
+#: Default x period L_x of the row cell, and the nominal L_x of isolated planes (the wall
+#: area A_W = L_x L_z per body that turns their excess wall force into η_r).
+DEFAULT_LENGTH = 80.0
+
+
+class NominalLength(float):
+    """The L_x of isolated planes (``Walls(model="plane", length=None)``): a plain float
+    (the nominal :data:`DEFAULT_LENGTH`, for the wall area A_W) marked so that the cell
+    stays isolated when the Walls are copied (``dataclasses.replace``)."""
+
+    def __repr__(self) -> str:
+        return "None"
 #: The exact sphere–plane correction acts fully for gaps δ ≤ WALL_INNER and is tapered
 #: to zero at δ = WALL_CUTOFF (units of a); see the ``free_sphere_wall`` case.
 WALL_INNER = 2.0
@@ -120,7 +134,7 @@ class Walls:
 
     gap: float = 40.0
     speed: float = 1.0
-    length: float = 80.0
+    length: float | None = None
     spacing: float = 2.0
     fluid_layer: float | None = None
     depth: float | None = None
@@ -147,14 +161,24 @@ class Walls:
             raise ValueError(f"Walls.spacing must be >= 2 (wall spheres may not overlap), "
                              f"got {spacing!r}")
         setf(self, "spacing", spacing)
-        length = _num("length", self.length)
-        n = length / spacing
-        if length < 2 * spacing or abs(n - round(n)) > 1e-9 * n:
-            raise ValueError(
-                f"Walls.length must be a multiple (>= 2) of Walls.spacing so the wall rows are "
-                f"periodic, got length {length!r} with spacing {spacing!r}"
-            )
-        setf(self, "length", length)
+        if self.model == "plane" and (self.length is None
+                                      or isinstance(self.length, NominalLength)):
+            setf(self, "length", NominalLength(DEFAULT_LENGTH))  # isolated planes
+        else:
+            length = DEFAULT_LENGTH if self.length is None else _num("length", self.length)
+            if self.model == "plane":
+                if length <= 2.0:
+                    raise ValueError(f"Walls.length (the x period of the periodic plane cell) "
+                                     f"must be > 2 (one sphere diameter), got {length!r}; "
+                                     "length=None gives isolated planes")
+            else:
+                n = length / spacing
+                if length < 2 * spacing or abs(n - round(n)) > 1e-9 * n:
+                    raise ValueError(
+                        f"Walls.length must be a multiple (>= 2) of Walls.spacing so the wall "
+                        f"rows are periodic, got length {length!r} with spacing {spacing!r}"
+                    )
+            setf(self, "length", length)
         layer = DEFAULT_FLUID_LAYER if self.fluid_layer is None else _num(
             "fluid_layer", self.fluid_layer)
         if layer < 0.0:
@@ -173,6 +197,12 @@ class Walls:
     def shear_rate(self) -> float:
         """γ̇ = 2U/H (paper eq 10)."""
         return 2.0 * self.speed / self.gap
+
+    @property
+    def periodic(self) -> bool:
+        """Whether the bodies see a periodic cell along the walls (the row cell, and planes
+        given a ``length``); False for isolated planes."""
+        return not isinstance(self.length, NominalLength)
 
     @property
     def n_per_wall(self) -> int:

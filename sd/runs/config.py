@@ -6,10 +6,12 @@ Schema (every table and key optional unless marked *required*; defaults in brack
     [walls]                        # the wall cell (sd.Walls); excludes [box] and [flow]
     gap = 40.0                     #   H >= 4
     speed = 1.0                    #   U >= 0 (gamma_dot = 2U/H)
-    length = 80.0                  #   Lx, a multiple of spacing
+    length = 80.0                  #   Lx, a multiple of spacing [80]; model = "plane":
+                                   #   the x period of a periodic plane cell (absent:
+                                   #   isolated planes)
     spacing = 2.0                  #   wall-sphere spacing >= 2
     fluid_layer = 40.0             #   pure-fluid layer below the lower wall
-    depth = 8.0                    #   Lz
+    depth = 8.0                    #   Lz (planes: the z period with length)
     model = "spheres"              #   "spheres" (the paper's rows) | "plane" (smooth planes)
     [plane_wall]                   # one smooth plane y = 0 (sd.PlaneWall); excludes [walls]
     shear_rate = 1.0               #   u = shear_rate * y above it
@@ -126,7 +128,7 @@ class WallsConfig:
 
     gap: float = field(default=40.0, metadata=_c(ge=4.0))
     speed: float = field(default=1.0, metadata=_c(ge=0.0))
-    length: float = field(default=80.0, metadata=_c(gt=0.0))
+    length: float | None = field(default=None, metadata=_c(gt=0.0))
     spacing: float = field(default=2.0, metadata=_c(ge=2.0))
     fluid_layer: float | None = field(default=None, metadata=_c(ge=0.0))
     depth: float | None = field(default=None, metadata=_c(gt=2.0))
