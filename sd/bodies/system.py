@@ -22,7 +22,7 @@ import numpy as np
 from sd.bodies.body_correction import BODY_CORRECTIONS, DEFAULT_BODY_CORRECTION
 from sd.boundaries.walls import PlaneWall, Walls
 from sd.dynamics.forces import Repulsion, body_loads, repulsion_forces
-from sd.nearfield import DEFAULT_CUTOFF, DEFAULT_FLOOR
+from sd.nearfield import DEFAULT_CUTOFF, DEFAULT_FLOOR, periodic_wrap
 
 if TYPE_CHECKING:
     from sd.boundaries.base import Boundary
@@ -502,7 +502,7 @@ class System:
         else:
             if self.cell is not None:
                 L = self.cell[:2]
-                tree = cKDTree(np.mod(x, L), boxsize=L)
+                tree = cKDTree(periodic_wrap(x, L), boxsize=L)
             else:
                 tree = cKDTree(x)
             pairs = tree.query_pairs(reach, output_type="ndarray")

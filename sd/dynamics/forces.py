@@ -20,6 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
+from sd.nearfield import periodic_wrap
+
 __all__ = ["Repulsion", "repulsion_forces", "body_loads"]
 
 
@@ -90,7 +92,7 @@ def repulsion_forces(
     elif n > 1:
         if cell_xy is not None:
             L = np.asarray(cell_xy, dtype=float)
-            tree = cKDTree(np.mod(x2, L), boxsize=L)
+            tree = cKDTree(periodic_wrap(x2, L), boxsize=L)
         else:
             tree = cKDTree(x2)
         pairs = tree.query_pairs(reach, output_type="ndarray")

@@ -276,7 +276,9 @@ def solve_at(
         loc, blocks, f_c = np.zeros((0, 22)), None, np.zeros(na)
     if route == "auto":
         route = "factor" if 3 * (k + 1) < na else "schur"
-    if route == "schur" and pres is not None:
+    if na == 0:  # an empty cell: nothing to solve, the boundary's observables are its own
+        q, f = np.zeros(k), np.zeros(0)
+    elif route == "schur" and pres is not None:
         # the prescribed bodies' kinematic rows are known: eliminate them with the strain
         # rows, so the Schur complement is taken on the mobile spheres' rows only (~10 %
         # fewer flops at 300 spheres + 80 wall spheres)

@@ -8,3 +8,12 @@ resistance (Brenner 1961; Goldman, Cox & Brenner 1967)."""
 DEFAULT_CUTOFF = 4.5
 #: Default floor on the surface gap at which the pair functions are evaluated (units of a).
 DEFAULT_FLOOR = 1e-6
+
+
+def periodic_wrap(x, L):  # noqa: ANN001, ANN201 - numpy arrays; kept import-light
+    """Coordinates ``x`` (n, d) wrapped into [0, L) per axis for a periodic KD-tree
+    (``np.mod`` of a tiny negative coordinate rounds up to L itself, which the tree refuses)."""
+    import numpy as np
+
+    xw = np.mod(x, L)
+    return np.where(xw >= L, 0.0, xw)

@@ -76,7 +76,7 @@ __all__ = [
     "mobility_scalars",
 ]
 
-from sd.nearfield import DEFAULT_CUTOFF, DEFAULT_FLOOR  # noqa: E402  (defined once there)
+from sd.nearfield import DEFAULT_CUTOFF, DEFAULT_FLOOR, periodic_wrap  # noqa: E402
 
 #: Dimensional prefactors of the A, B, C, G, H, M families (a = mu = 1).
 PREFACTORS = (6 * math.pi, 4 * math.pi, 8 * math.pi, 4 * math.pi, 8 * math.pi, 20 * math.pi / 3)
@@ -444,8 +444,7 @@ def _find_pairs(
     L = np.asarray(box, dtype=float)
     if np.any(cutoff >= 0.5 * L) and not nearest_image_only:
         raise ValueError(f"lubrication cutoff {cutoff} must be < half the box lengths {L}")
-    xw = np.mod(x, L)
-    tree = cKDTree(xw, boxsize=L)
+    tree = cKDTree(periodic_wrap(x, L), boxsize=L)
     pairs = tree.query_pairs(cutoff, output_type="ndarray").astype(np.int64)
     if len(pairs) == 0:
         return pairs.reshape(0, 2), np.zeros((0, 3))
