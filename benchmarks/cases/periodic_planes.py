@@ -26,6 +26,7 @@ term cancels, is made as well).
 from __future__ import annotations
 
 import math
+import time
 from functools import cache
 from typing import Any
 
@@ -180,7 +181,7 @@ def periodic_plane_cell(ctx: RunContext) -> CaseResult:
 
     # -- one sphere, L ≫ H: the isolated-plane model; Faxén between the walls
     rows1 = []
-    for H, L in ((10.0, 2000.0), (20.0, 4000.0)):
+    for H, L in ((10.0, 700.0), (20.0, 1400.0)):
         iso, per = _iso_and_periodic(H, L)
         for y in (1.1, 0.25 * H, 0.5 * H, H - 1.1):
             for lab, F in (("parallel", (1.0, 0.0)), ("normal", (0.0, 1.0))):
@@ -194,7 +195,9 @@ def periodic_plane_cell(ctx: RunContext) -> CaseResult:
                     float(b[comp]), float(a[comp]), 1e-4,
                     reason="issue 19: ≤ 1e-4; the periodic images add the mean flow "
                     "y(H−y)/(H A) of a net force and the Hele-Shaw lattice sum, "
-                    "≲ 2e-5 of the self mobility at these L (derived: G₁/(A M₀))"))
+                    "≲ 1e-4 of the self mobility at these L (derived: G₁/(A M₀) ≤ 1.2e-4 "
+                    "at mid-gap, the Hele-Shaw sum cancelling part of it; measured 5e-6 at "
+                    "L = 2000)"))
         for where, y in (("mid", 0.5 * H), ("quarter", 0.25 * H)):
             st = _sphere(per, y, (1.0, 0.0))
             val = 1.0 / (6 * math.pi * float(st.sphere_velocity[0, 0]))
@@ -210,8 +213,8 @@ def periodic_plane_cell(ctx: RunContext) -> CaseResult:
 
     # -- periodicity against the direct image sum (dense and sparse cells)
     rows2 = []
-    for label, (H, Lx, Lz) in (("dense cell H=10, 20×8", (10.0, 20.0, 8.0)),
-                               ("sparse cell H=10, 40×24", (10.0, 40.0, 24.0))):
+    # the sparse cell (40 × 24) and absolute values: periodic_plane_convergence (standard)
+    for label, (H, Lx, Lz) in (("dense cell H=10, 20×8", (10.0, 20.0, 8.0)),):
         pts = ((np.array([3.0, 2.0, 1.0]), np.array([0.0, 6.5, 0.0])),
                (np.array([-7.0, 2.0, 3.5]), np.array([0.0, 6.5, 0.0])))
         R = 200.0 * math.sqrt(Lx * Lz / 160.0)  # the same number of images in each window
@@ -304,3 +307,180 @@ def periodic_plane_cell(ctx: RunContext) -> CaseResult:
                                reason="smallest eigenvalue over the configurations"))
     data["spd"] = {"lam_m": lam_m, "lam_r": lam_r}
     return CaseResult(metrics=metrics, params={"tol": ps.DEFAULT_TOL}, data=data)
+
+
+# ---------------------------------------------------------------------------------- convergence
+def _fiber_omega(walls: Any, yc: float, th: float, n: int = 4) -> float:
+    st = sd.solve(sd.System(fibers=[sd.Fiber(n, (0.5 * walls.length, yc), th)], walls=walls))
+    return float(st.fiber_omega[0])
+
+
+@register(
+    "periodic_plane_convergence",
+    suite="standard",
+    solver="sd.farfield.periodic_slab (Ewald split) and the periodic plane cell",
+    reference="the same kernel at tol = 1e-12 (error vs cost); the direct image sum with the "
+    "k = 0 term (absolute); otherwise convergence tables (information)",
+    description="Periodic plane cell: error against cost of tol, the absolute image-sum "
+    "comparison, convergence in L_z, L_x and Δt.",
+)
+def periodic_plane_convergence(ctx: RunContext) -> CaseResult:
+    """tol sweep on 100 spheres in the default cell; image sums at R = 100 … 400 (absolute);
+    a 4-chain's Ω against L_z and L_x; a fiber's period against Δt."""
+    from sd.bodies.rigid import active_index
+    from sd.farfield import periodic_slab as ps
+
+    metrics: list[Metric] = []
+    data: dict[str, Any] = {}
+    # -- error vs cost of the method parameter
+    H, Lx, Lz = 40.0, 80.0, 8.0
+    sus = sd.random_suspension(walls=sd.Walls(gap=H, model="plane", length=Lx, depth=Lz),
+                               aspect_ratio=1, areal_fraction=0.2, seed=4)
+    x = sus.sphere_positions()
+    comp = active_index(x.shape[0], True)
+    ref = ps.periodic_plane_mobility(x, H, Lx, Lz, comp, ps.choose_split(H, Lx, Lz, 1e-13))
+    scale = np.abs(ref).max()
+    rows = []
+    for tol in (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10):
+        sp = ps.choose_split(H, Lx, Lz, tol)
+        ps.periodic_plane_mobility(x[:3], H, Lx, Lz, active_index(3, True), sp)  # warm
+        t0 = time.perf_counter()
+        M = ps.periodic_plane_mobility(x, H, Lx, Lz, comp, sp)
+        dt = time.perf_counter() - t0
+        err = float(np.abs(M - ref).max() / scale)
+        rows.append({"tol": tol, "error": err, "time_s": dt, "modes": sp.n_modes(),
+                     "rho_c": sp.rho_c, "w": sp.w})
+        ctx.progress(f"tol {tol:g}: error {err:.2e}, {dt:.3f} s, {sp.n_modes()} modes")
+        metrics.append(Metric(
+            f"tol={tol:g}: max |M − M(tol=1e-13)|/max|M| (N={x.shape[0]})", err, 0.0, 10 * tol,
+            absolute=True,
+            reason="the error control: each neglected tail (Fourier beyond k_max, images "
+            "beyond ρ_c, the residual's modes) is below tol of its sum's leading term; ×10 "
+            "for the handful of such terms and components"))
+    data["tol_sweep"] = rows
+    metrics.append(info_metric("time ratio tol=1e-10 / tol=1e-4", rows[-1]["time_s"]
+                               / rows[1]["time_s"], 1.0, timing=True,
+                               reason="the cost of six more digits"))
+    # -- absolute image-sum comparison, k = 0 term included
+    rows = []
+    for label, (Hc, Lxc, Lzc) in (("dense cell H=10, 20×8", (10.0, 20.0, 8.0)),
+                                  ("sparse cell H=10, 40×24", (10.0, 40.0, 24.0))):
+        xi, xj = np.array([3.0, 2.0, 1.0]), np.array([0.0, 6.5, 0.0])
+        fast = _fast_block(xi, xj, Hc, Lxc, Lzc)
+        fself = _fast_block(xj, xj, Hc, Lxc, Lzc)
+        for f in (1.0, 2.0):
+            R = f * 200.0 * math.sqrt(Lxc * Lzc / 160.0)
+            d = direct_image_sum(3.0, 1.0, 2.0, 6.5, Hc, Lxc, Lzc, R)
+            e = direct_image_sum(0.0, 0.0, 6.5, 6.5, Hc, Lxc, Lzc, R, self_pair=True)
+            err = float(np.abs(d - fast).max() / np.abs(fast).max())
+            err_s = float(np.abs(e - fself).max() / np.abs(fself).max())
+            rows.append({"cell": label, "R": R, "pair": err, "self": err_s})
+            ctx.progress(f"{label} R={R:.0f}: pair {err:.2e}, self {err_s:.2e}")
+        metrics.append(Metric(f"{label}: pair block vs image sum, absolute (R={R:.0f})", err,
+                              0.0, 1e-6, absolute=True,
+                              reason="issue 19: ≤ 1e-6; absolute values test the k = 0 mean "
+                              "flow as well (the window's k = 0 term added analytically, "
+                              "module docstring); the window converges as the R rows show"))
+        metrics.append(Metric(f"{label}: self block vs image sum, absolute (R={R:.0f})",
+                              err_s, 0.0, 1e-6, absolute=True,
+                              reason="as the pair block: the self term's images and the "
+                              "residual at zero offset"))
+    data["image_sum_absolute"] = rows
+    # -- convergence in Lz and Lx: a 4-chain near the lower wall
+    rows = []
+    yc = 0.75 * 2.0 * 4  # L/2l = 0.75 for a_r = 4
+    for Lzc in (8.0, 16.0, 32.0, 64.0):
+        w = sd.Walls(gap=40.0, model="plane", length=80.0, depth=Lzc)
+        rows.append({"Lz": Lzc, "Lx": 80.0, "omega_0": _fiber_omega(w, yc, 0.0),
+                     "omega_90": _fiber_omega(w, yc, 0.5 * math.pi)})
+    for Lxc in (40.0, 160.0, 320.0):
+        w = sd.Walls(gap=40.0, model="plane", length=Lxc, depth=8.0)
+        rows.append({"Lz": 8.0, "Lx": Lxc, "omega_0": _fiber_omega(w, yc, 0.0),
+                     "omega_90": _fiber_omega(w, yc, 0.5 * math.pi)})
+    iso = sd.Walls(gap=40.0, model="plane")
+    rows.append({"Lz": math.inf, "Lx": math.inf, "omega_0": _fiber_omega(iso, yc, 0.0),
+                 "omega_90": _fiber_omega(iso, yc, 0.5 * math.pi)})
+    for r in rows:
+        metrics.append(info_metric(f"Ω(θ=0)/γ̇, 4-chain at L/2l=0.75, Lx={r['Lx']:g} "
+                                   f"Lz={r['Lz']:g}", r["omega_0"] / iso.shear_rate,
+                                   rows[-1]["omega_0"] / iso.shear_rate,
+                                   reason="the periodic images' effect on a lone chain "
+                                   "(reference: isolated planes)"))
+    data["cell_size"] = rows
+    # -- Δt: a fiber's period in the periodic cell
+    w = sd.Walls(gap=40.0, model="plane", length=80.0, depth=8.0)
+    g = w.shear_rate
+    rows = []
+    for dtg in (0.4, 0.2, 0.1):
+        traj = sd.simulate(sd.System(fibers=[sd.Fiber(4, (40.0, 12.0), 0.5 * math.pi)],
+                                     walls=w), t_end=40.0 / g, dt=dtg / g, method="rk4",
+                           save_every=1)
+        tc = sd.half_turn_times(traj)
+        T = 2.0 * (tc[-1] - tc[1]) / (tc.size - 2) * g
+        rows.append({"dt_gamma": dtg, "T_gamma": float(T)})
+        ctx.progress(f"Δtγ̇ = {dtg}: γ̇T = {T:.6f}")
+    d1 = abs(rows[0]["T_gamma"] - rows[1]["T_gamma"])
+    d2 = abs(rows[1]["T_gamma"] - rows[2]["T_gamma"])
+    order = math.log2(d1 / d2) if d2 > 0 and d1 > 0 else math.nan
+    metrics.append(info_metric("observed order of the period in Δt (RK4)", order, 4.0,
+                               reason="Richardson from Δtγ̇ = 0.4, 0.2, 0.1 (the crossing "
+                               "times are interpolated, which may cap the order)"))
+    data["dt"] = rows
+    return CaseResult(metrics=metrics, params={"H": H, "Lx": Lx, "Lz": Lz}, data=data)
+
+
+# ---------------------------------------------------------------------------------- speed
+@register(
+    "periodic_plane_speed",
+    suite="standard",
+    perf=True,
+    solver="sd.solve in the periodic plane cell and, side by side, in the paper's row cell",
+    reference="issue 19 targets on 2 cores: 300 spheres ≤ 0.5 s, a fiber of 8 ≤ 20 ms, "
+    "N = 1000 ≤ 3 s (timings: checked in the perf suite only)",
+    description="Cost of one solve in the periodic plane cell: 300 spheres beside the row "
+    "cell, a fiber of 8, N = 100 … 1000 and the cost exponent.",
+)
+def periodic_plane_speed(ctx: RunContext) -> CaseResult:
+    """Best-of-3 solve times; the N sweep keeps φ ≈ 0.3 by growing L_x with N."""
+    from benchmarks.registry import best_time, timing_metric
+
+    metrics: list[Metric] = []
+    phi = 300 * math.pi / (40.0 * 80.0)
+    per = sd.Walls(gap=40.0, model="plane", length=80.0, depth=8.0)
+    rows_cell = sd.Walls(gap=40.0, length=80.0)
+    s_p = sd.random_suspension(walls=per, aspect_ratio=1, areal_fraction=phi, seed=7)
+    s_r = sd.random_suspension(walls=rows_cell, aspect_ratio=1, areal_fraction=phi, seed=7)
+    sd.solve(s_p)
+    sd.solve(s_r)
+    t_p = best_time(lambda: sd.solve(s_p), 3)
+    t_r = best_time(lambda: sd.solve(s_r), 3)
+    metrics.append(timing_metric(f"periodic planes, {s_p.n_spheres} spheres, H=40 80×8: one "
+                                 "solve", t_p, 0.5, reason="issue 19 target"))
+    metrics.append(info_metric("row cell, same spheres (+ 80 wall spheres): one solve", t_r,
+                               0.5, timing=True, unit="s", reason="the paper's cell beside it"))
+    metrics.append(info_metric("periodic planes / row cell time", t_p / t_r, 1.0, timing=True,
+                               reason="the ratio, same run"))
+    f8 = sd.System(fibers=[sd.Fiber(8, (40.0, 12.0), 0.7)], walls=per)
+    sd.solve(f8)
+    t8 = best_time(lambda: sd.solve(f8), 5)
+    metrics.append(timing_metric("periodic planes, a fiber of 8: one solve", t8, 0.02,
+                                 reason="issue 19 target"))
+    rows = []
+    for n in (100, 200, 400, 1000):
+        Lx = 80.0 * n / 300.0
+        w = sd.Walls(gap=40.0, model="plane", length=Lx, depth=8.0)
+        s = sd.random_suspension(walls=w, aspect_ratio=1, n_spheres=n, seed=3)
+        t0 = time.perf_counter()
+        sd.solve(s)  # first call: compilation for a new size is not timed
+        tt = best_time(lambda s=s: sd.solve(s), 2 if n >= 1000 else 3)
+        rows.append({"N": n, "Lx": Lx, "time_s": tt, "first_s": time.perf_counter() - t0})
+        ctx.progress(f"N={n}: {tt:.3f} s")
+    p = float(np.polyfit(np.log([r["N"] for r in rows]), np.log([r["time_s"] for r in rows]),
+                         1)[0])
+    metrics.append(timing_metric("periodic planes, N=1000 (Lx=267): one solve",
+                                 rows[-1]["time_s"], 3.0, reason="issue 19 target"))
+    metrics.append(info_metric("cost exponent in N (100 … 1000, φ ≈ 0.3)", p, 2.0, timing=True,
+                               reason="fit of log t against log N: dense far field (N²) and "
+                               "its Cholesky (N³) on 2 cores"))
+    return CaseResult(metrics=metrics, params={"phi": phi},
+                      data={"rows": rows, "t300_periodic": t_p, "t300_rows": t_r, "t_fiber8": t8})

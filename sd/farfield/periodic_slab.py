@@ -78,8 +78,9 @@ __all__ = ["SlabSplit", "DEFAULT_TOL", "choose_split", "periodic_rpb", "oseen_re
 #: Default error control: relative size of the neglected Fourier and real-space tails.
 DEFAULT_TOL = 1e-9
 #: Gauss–Legendre nodes per panel of the Hankel rule; panels are ≤ π/ρ_c wide (half a
-#: period of J_n(kρ)), where 8 nodes integrate to ~1e-12.
-_NODES_PER_PANEL = 8
+#: period of J_n(kρ)).  Measured (60 spheres, default cell, tol 1e-10 against 16 nodes at
+#: tol 1e-13): 8 nodes 2e-7, 9: 6e-9, 10: 1.4e-10, 12: 6.5e-11 (the tol floor).
+_NODES_PER_PANEL = 12
 #: Step of the Bessel table (cubic Hermite, error ≤ h⁴/384 max|J''''| ≈ 4e-10).
 _BESSEL_STEP = 0.02
 
@@ -393,16 +394,54 @@ def _real_sum(x: np.ndarray, H: float, Lx: float, Lz: float, rho_c: float, kq: n
     return out
 
 
+#: Most rows of the residual's per-|k| table built up front (5·8·4 doubles each).
+_D_ROWS = 20000
+
+
+@numba.njit(cache=True)
+def _residual_terms(q: float, Cc: np.ndarray, a_exp: np.ndarray, dq: np.ndarray,
+                    out: np.ndarray) -> None:
+    """One row of the residual table (5, terms, 4) at q = kH (:func:`_residual_plan`)."""
+    E = math.exp(-2.0 * q)
+    om = -math.expm1(-2.0 * q)
+    dm = om * om - 4.0 * q * q * E
+    for c in range(5):
+        den = 2.0 * q * om if c == 1 else -4.0 * dm * (q if dq[c] > 0 else 1.0)
+        for t in range(a_exp.shape[0]):
+            f = q * math.exp(q * a_exp[t]) / den
+            for m in range(4):
+                acc = 0.0
+                qp = 1.0
+                for i in range(5):
+                    acc += qp * Cc[c, t, i, m]
+                    qp *= q
+                out[c, t, m] = f * acc
+
+
 @numba.njit(cache=True, parallel=True)
 def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarray,
-                 chi: np.ndarray, gr: np.ndarray) -> np.ndarray:
-    """(1/A) Σ_{k≠0} [B̂χ + r̂] e^{ik·r} + the k = 0 mean flow (3n × 3n); ``gr`` (modes,
-    pairs, 5) the residual's k r̂ on the first modes (those with e^{-kH} above tol), pairs
-    i ≤ j in row-major order."""
+                 chi: np.ndarray, rc_index: np.ndarray, D: np.ndarray, bc: np.ndarray,
+                 gr_index: np.ndarray, gr: np.ndarray, Cc: np.ndarray, a_exp: np.ndarray,
+                 dq: np.ndarray) -> np.ndarray:
+    """(1/A) Σ_{k≠0} [B̂χ + r̂] e^{ik·r} + the k = 0 mean flow (3n × 3n).  The residual r̂:
+    closed-form terms (``rc_index``, ``D``, ``bc``: :func:`_residual_plan`) or precomputed
+    k r̂ (``gr_index``, ``gr`` (modes, pairs i ≤ j row-major, 5))."""
     n = x.shape[0]
     out = np.zeros((3 * n, 3 * n))
     nm = kx.shape[0]
-    nr = gr.shape[0]
+    nt = bc.shape[0]
+    on_the_fly = D.shape[0] == 0
+    nrc = 0
+    for m in range(nm):
+        nrc = max(nrc, rc_index[m] + 1)
+    # e^{q y_i/H} of the closed-form residual modes (one row per distinct |k|)
+    ep = np.empty((nrc, n))
+    for m in range(nm):
+        r = rc_index[m]
+        if r >= 0:
+            q = math.sqrt(kx[m] ** 2 + kz[m] ** 2) * H
+            for i in range(n):
+                ep[r, i] = math.exp(q * x[i, 1] / H)
     ex = np.empty((nm, 2, n))
     ph = np.empty((nm, 2, n))
     for m in range(nm):
@@ -417,6 +456,7 @@ def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarr
         if t % 2 == 1 and i == t // 2:
             continue
         g = np.empty(5)
+        Dm = np.empty((5, nt, 4))
         base = i * n - (i * (i - 1)) // 2
         for j in range(i, n):
             p = base + (j - i)
@@ -434,9 +474,26 @@ def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarr
                 _frame(k, x[i, 1], x[j, 1], H, e, el, eu, g)
                 for c in range(5):
                     g[c] *= chi[m]
-                if m < nr:
+                gi = gr_index[m]
+                if gi >= 0:
                     for c in range(5):
-                        g[c] += gr[m, p, c]
+                        g[c] += gr[gi, p, c]
+                r = rc_index[m]
+                if r >= 0:
+                    if on_the_fly:
+                        _residual_terms(k * H, Cc, a_exp, dq, Dm)
+                    else:
+                        Dm[:, :, :] = D[r]
+                    u = x[i, 1] / H
+                    s = x[j, 1] / H
+                    us = u * s
+                    for tt in range(nt):
+                        eb = ep[r, i] if bc[tt, 0] > 0 else 1.0 / ep[r, i]
+                        ec = ep[r, j] if bc[tt, 1] > 0 else 1.0 / ep[r, j]
+                        ee = eb * ec
+                        for c in range(5):
+                            d = Dm[c, tt]
+                            g[c] += ee * (d[0] + d[1] * u + d[2] * s + d[3] * us)
                 # cos, sin of k·(x_i − x_j)
                 cs = (ph[m, 0, i] * ph[m, 0, j] + ph[m, 1, i] * ph[m, 1, j]) * 2.0 / (A * k)
                 sn = (ph[m, 1, i] * ph[m, 0, j] - ph[m, 0, i] * ph[m, 1, j]) * 2.0 / (A * k)
@@ -528,26 +585,71 @@ def periodic_rpb(x: np.ndarray, H: float, Lx: float, Lz: float,
                        c.size)
 
 
-def _residual_modes(x: np.ndarray, split: SlabSplit, kx: np.ndarray, kz: np.ndarray
-                    ) -> np.ndarray:
-    """k r̂ (frame LL, TT, yy, X_Ly, X_yL) on the modes where e^{-kH} > tol, all pairs i ≤ j."""
-    from sd.farfield.slab import _oseen_unit_gap, _residual_remainder
+_COMPS = ("LL", "TT", "yy", "Ly", "yL")
+
+
+def _residual_plan(x: np.ndarray, split: SlabSplit, k: np.ndarray
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                              np.ndarray]:
+    """The residual's modes (e^{-kH} above tol): which are done from the closed form inside
+    the Fourier kernel and which (kH below the closed form's range, ``slab._Q0``) from the
+    Cauchy reconstruction here.
+
+    Returns (rc_index, D, bc, gr_index, gr, Cc, a_exp, dq): rc_index[m] ≥ 0 points into D
+    (distinct |k|, 5 components, terms, 4) = q e^{qa}/den × the (1, u, s, us) coefficients
+    of each term e^{q(a + bu + cs)} of ``slab._PAIR_TERMS`` (exponents b, c in ``bc``
+    (terms, 2); D empty: the kernel builds each row from Cc, a_exp, dq, see
+    :func:`_residual_terms`); gr_index[m] ≥ 0 points into gr (modes, pairs i ≤ j, 5), k r̂
+    by the Cauchy integral.
+    """
+    from sd.farfield.slab import (
+        _PAIR_COMPONENTS,
+        _PAIR_DEN_Q,
+        _Q0,
+        _oseen_unit_gap,
+        _pair_coefficients,
+        _residual_remainder,
+    )
 
     H = split.H
-    k = np.hypot(kx, kz)
-    nr = int(np.count_nonzero(k * H <= -math.log(split.tol) + 5.0))
+    q_all = k * H
+    live = q_all <= -math.log(split.tol) + 5.0
+    rc_index = np.full(k.size, -1, dtype=np.int64)
+    gr_index = np.full(k.size, -1, dtype=np.int64)
+    keys, coef = _pair_coefficients()
+    bc = np.array([[b, c] for _, b, c in keys], dtype=float)
+    closed = np.flatnonzero(live & (q_all >= _Q0))
+    # one table row per distinct |k| (a large cell has many modes of equal |k|); above
+    # _D_ROWS rows (a cell much wider than H) the kernel evaluates them per pair instead
+    qu, inv = np.unique(np.round(q_all[closed], 12), return_inverse=True)
+    Cc = np.zeros((5, len(keys), 5, 4))
+    for c, name in enumerate(_COMPS):
+        C = coef[name]
+        Cc[c, :, :, 0], Cc[c, :, :, 1] = C[:, :, 0, 0], C[:, :, 1, 0]
+        Cc[c, :, :, 2], Cc[c, :, :, 3] = C[:, :, 0, 1], C[:, :, 1, 1]
+    a_exp = np.array([a for a, _, _ in keys], dtype=float)
+    dq = np.array([0.0 if name == "TT" else float(_PAIR_DEN_Q[name]) for name in _COMPS])
+    if qu.size <= _D_ROWS:
+        D = np.zeros((qu.size, 5, len(keys), 4))
+        for r in range(qu.size):
+            _residual_terms(float(qu[r]), Cc, a_exp, dq, D[r])
+    else:
+        D = np.zeros((0, 5, len(keys), 4))
+    rc_index[closed] = inv
+    assert set(_PAIR_COMPONENTS) == set(_COMPS)
+    small = np.flatnonzero(live & (q_all < _Q0))
     n = x.shape[0]
     i, j = np.triu_indices(n)
-    out = np.zeros((nr, i.size, 5))
-    if nr == 0:
-        return out
-    q, inv = np.unique(k[:nr] * H, return_inverse=True)
-    g = _residual_remainder(q, x[i, 1] / H, x[j, 1] / H)  # (pairs, nq)
-    add = _oseen_unit_gap(q)
-    for c, name in enumerate(("LL", "TT", "yy", "Ly", "yL")):
-        v = g[name] + (add[name][None, :] if name in add else 0.0)
-        out[:, :, c] = v[:, inv].T
-    return out
+    gr = np.zeros((small.size, i.size, 5))
+    if small.size:
+        q = q_all[small]
+        g = _residual_remainder(q, x[i, 1] / H, x[j, 1] / H)  # (pairs, nq)
+        add = _oseen_unit_gap(q)
+        for c, name in enumerate(_COMPS):
+            v = g[name] + (add[name][None, :] if name in add else 0.0)
+            gr[:, :, c] = v.T
+        gr_index[small] = np.arange(small.size)
+    return rc_index, D, bc, gr_index, gr, Cc, a_exp, dq
 
 
 def oseen_remainder(x: np.ndarray, split: SlabSplit) -> np.ndarray:
@@ -556,13 +658,11 @@ def oseen_remainder(x: np.ndarray, split: SlabSplit) -> np.ndarray:
     x = _check(x, split.H)
     kx, kz = _modes(split.Lx, split.Lz, split.k_max)
     k = np.hypot(kx, kz)
-    order = np.argsort(k, kind="stable")  # residual modes first
-    kx, kz, k = kx[order], kz[order], k[order]
     from scipy.special import erfc
 
     chi_m = 0.5 * erfc((k - split.k_m) / split.w)
-    gr = _residual_modes(x, split, kx, kz)
-    F = _fourier_sum(x, split.H, split.Lx * split.Lz, kx, kz, chi_m, gr)
+    F = _fourier_sum(x, split.H, split.Lx * split.Lz, kx, kz, chi_m,
+                     *_residual_plan(x, split, k))
     kq, wq = _hankel_rule(split.k_filter, split.rho_c)
     chi_q = 0.5 * erfc((kq - split.k_m) / split.w)
     tab = _bessel_table(float(kq.max() * split.rho_c))
