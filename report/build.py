@@ -211,7 +211,7 @@ def _summary_blocks(doc: dict[str, Any], by_paper: dict[str, list[Block]]) -> li
                          "tolerance: reason", "status"], summary.headline_rows(doc))))
     b.append(("h3", ("paper-table", "The paper reproduced")))
     rows = []
-    verdict_of = {r[1].rsplit("`", 2)[-2]: r[5] for r in paper.claims_rows(doc)}
+    verdict_of = {r[1].rsplit("`", 2)[-2]: r[-2] for r in paper.claims_rows(doc)}
     for f in paper.PAPER_FIGURES:
         cl = [c for c in doc.get("paper_claims", []) if f.key in _figs_of(c)]
         verdicts = Counter(re.sub(r"\*", "", verdict_of.get(c["id"], "?")) for c in cl)
@@ -280,12 +280,21 @@ def _paper_blocks(doc: dict[str, Any], by_paper: dict[str, list[Block]]) -> list
             note = f" Meanwhile {f.quick_note}." if f.quick_note and "needs" in status else ""
             b.append(("p", f"*Ours:* {status}.{note}"))
         b += figs
+    from report.plots.periodic_planes import recommendation
+
+    three = next((c["data"].get("three_cell") for c in summary.cases_of(doc)
+                  if c["name"] == "periodic_plane_suspensions" and c.get("data")), None)
+    b.append(("h3", ("which-cell", "Which cell to use")))
+    b.append(("p", recommendation(three)))
     b.append(("h3", ("claims", "Claims of the paper's section 3 and conclusions")))
     b.append(("p", "Every claim of the catalog (`benchmarks/claims.py`), one row each. Cells: "
                    "*rows* = the paper's wall cell (rows of fixed spheres), *smooth planes* = "
-                   "`sd.Walls(model='plane')`, other = bulk or unbounded. A claim's metric "
-                   "checks the outcome recorded for it, so a change of outcome fails the run."))
-    b.append(("table", (["fig", "paper says (id)", "rows cell", "smooth planes", "other",
+                   "`sd.Walls(model='plane')` (isolated), *periodic planes* = "
+                   "`sd.Walls(model='plane', length=Lx, depth=Lz)`, other = bulk or "
+                   "unbounded. A claim's metric checks the outcome recorded for it, so a "
+                   "change of outcome fails the run."))
+    b.append(("table", (["fig", "paper says (id)", "rows cell", "smooth planes",
+                         "periodic planes", "other",
                          "verdict", "reason"], paper.claims_rows(doc))))
     return b
 

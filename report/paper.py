@@ -60,7 +60,8 @@ PAPER_FIGURES: tuple[PaperFigure, ...] = (
 )
 
 #: which column a claim metric's cell goes to
-CELL_COLUMN = {"rows": "rows", "planes": "planes", "plane": "planes"}
+CELL_COLUMN = {"rows": "rows", "planes": "planes", "plane": "planes",
+               "periodic planes": "periodic"}
 
 
 def claim_metrics(doc: dict[str, Any]) -> dict[str, list[tuple[str, dict[str, Any]]]]:
@@ -99,8 +100,8 @@ def _verdict(ms: list[dict[str, Any]]) -> str:
 
 
 def claims_rows(doc: dict[str, Any]) -> list[list[str]]:
-    """One row per catalog claim: figure · paper says · rows cell · smooth planes · other
-    cells · verdict · reason."""
+    """One row per catalog claim: figure · paper says · rows cell · smooth planes · periodic
+    planes · other cells · verdict · reason."""
     by = claim_metrics(doc)
     present = {c["name"]: c for c in cases_of(doc)}
     suite = doc.get("suite", "?")
@@ -108,13 +109,14 @@ def claims_rows(doc: dict[str, Any]) -> list[list[str]]:
     for cl in doc.get("paper_claims", []):
         cid = cl["id"]
         ms = [m for _, m in by.get(cid, [])]
-        cols: dict[str, list[dict[str, Any]]] = {"rows": [], "planes": [], "other": []}
+        cols: dict[str, list[dict[str, Any]]] = {"rows": [], "planes": [], "periodic": [],
+                                                 "other": []}
         for m in ms:
             cols[CELL_COLUMN.get(m.get("cell", ""), "other")].append(m)
         other = "; ".join(f"{m.get('cell')}: {m.get('value_text')}" for m in cols["other"])
         head = [cl.get("figure") or "—", f"{cl['text']} `{cid}`"]
         if cl.get("untestable"):
-            rows.append(head + ["—", "—", "—", "untestable",
+            rows.append(head + ["—", "—", "—", "—", "untestable",
                                 one_line(cl["untestable"], 140)])
             continue
         if ms:
@@ -124,7 +126,8 @@ def claims_rows(doc: dict[str, Any]) -> list[list[str]]:
                 if r and r not in reasons:
                     reasons.append(r)
             rows.append(head + [_cell_text(cols["rows"]) or "—",
-                                _cell_text(cols["planes"]) or "—", other or "—",
+                                _cell_text(cols["planes"]) or "—",
+                                _cell_text(cols["periodic"]) or "—", other or "—",
                                 _verdict(ms), " / ".join(reasons[:2])])
             continue
         ran = [c for c in cl.get("cases", []) if c in present]
@@ -134,12 +137,12 @@ def claims_rows(doc: dict[str, Any]) -> list[list[str]]:
             npass = sum(m["passed"] is True for m in checks)
             verdict = "checks pass" if checks and npass == len(checks) else (
                 f"**{len(checks) - npass} check(s) fail**" if checks else "no check")
-            rows.append(head + ["—", "—", ", ".join(f"`{c}`" for c in ran), verdict,
+            rows.append(head + ["—", "—", "—", ", ".join(f"`{c}`" for c in ran), verdict,
                                 f"no claim metric: tested by the checks of "
                                 f"{', '.join(ran)} ({npass}/{len(checks)} pass)"])
             continue
         need = cl.get("suite") or "standard"
-        rows.append(head + ["—", "—", "—", "not run",
+        rows.append(head + ["—", "—", "—", "—", "not run",
                             f"needs the {need} suite ({SUITE_TIME.get(need, '?')}); this run: "
                             f"{suite}"])
     return rows

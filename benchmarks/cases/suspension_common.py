@@ -45,6 +45,11 @@ CELLS = {
     "full": {"gap": 40.0, "length": 80.0, "spacing": 2.0, "depth": 8.0, "fluid_layer": 40.0},
     "quick": {"gap": 20.0, "length": 40.0, "spacing": 2.0, "depth": 8.0, "fluid_layer": 20.0},
 }
+#: the same cells with smooth no-slip planes periodic in x and z (sd.boundaries.periodic_planes)
+PERIODIC_CELLS = {k: {"gap": c["gap"], "length": c["length"], "depth": c["depth"],
+                      "model": "plane"} for k, c in CELLS.items()}
+#: the cells of each kind a study can run in
+CELL_KINDS = {"rows": CELLS, "periodic planes": PERIODIC_CELLS}
 #: the study grid per suite: areal fractions, strain units per run, seeds per fraction
 STUDY = {
     "quick": {"phis": (0.1, 0.3), "strain": 20.0, "seeds": {0.1: (1,), 0.3: (1,)}},
@@ -190,7 +195,10 @@ def run_suspension(spec: dict[str, Any]) -> dict[str, Any]:
     if spec.get("average", "mser") == "mser":
         cut = max(mser_truncation(s["eta"]), mser_truncation(s["eta_s"]))
     st, sts = _stats(s["eta"], cut), _stats(s["eta_s"], cut)
-    sigma_e = empty_cell_stress(walls, 0.0, system.ewald_tolerance) * walls.area
+    if walls.model == "plane":  # smooth planes: the particle-free stress is μγ̇ exactly
+        sigma_e = walls.shear_rate * walls.area
+    else:
+        sigma_e = empty_cell_stress(walls, 0.0, system.ewald_tolerance) * walls.area
     excess = float(np.mean(s["eta"][cut:]) - 1.0) * sigma_e
     early = strain <= min(2.0, 0.25 * strain[-1])
     stride = max(1, n // TRACE_POINTS)
@@ -273,20 +281,24 @@ def size(suite: str) -> str:
     return "full" if suite == "full" else "quick"
 
 
-def study_jobs(suite: str) -> list[dict[str, Any]]:
-    """The runs of the study for ``suite``: every body × fraction × seed."""
+def study_jobs(suite: str, cell_kind: str = "rows") -> list[dict[str, Any]]:
+    """The runs of the study for ``suite``: every body × fraction × seed, in the cell of
+    ``cell_kind`` (:data:`CELL_KINDS`)."""
     suite = size(suite)
     p = STUDY[suite]
-    return [{"cell": CELLS[suite], "a_r": a, "phi": phi, "seed": seed, "strain": p["strain"]}
+    cell = CELL_KINDS[cell_kind][suite]
+    return [{"cell": cell, "a_r": a, "phi": phi, "seed": seed, "strain": p["strain"]}
             for a in BODIES for phi in p["phis"] for seed in p["seeds"][phi]]
 
 
-def study(suite: str, ctx: RunContext | None = None) -> dict[str, Any]:
-    """Run (once per process and suite) and summarise the study: runs and per-point means."""
+def study(suite: str, ctx: RunContext | None = None, cell_kind: str = "rows") -> dict[str, Any]:
+    """Run (once per process, suite and cell kind) and summarise the study: runs and
+    per-point means."""
     suite = size(suite)
-    if suite in _STUDY_CACHE:
-        return _STUDY_CACHE[suite]
-    jobs = study_jobs(suite)
+    key = suite if cell_kind == "rows" else f"{suite}/{cell_kind}"
+    if key in _STUDY_CACHE:
+        return _STUDY_CACHE[key]
+    jobs = study_jobs(suite, cell_kind)
     t0 = time.perf_counter()
     if ctx is not None:
         ctx.progress(f"study ({suite}): {len(jobs)} runs on {_workers()} worker(s)")
@@ -311,9 +323,10 @@ def study(suite: str, ctx: RunContext | None = None) -> dict[str, Any]:
                 "eta_early": float(np.mean([r["eta_early"] for r in rr])),
             })
     out = {"runs": runs, "points": points, "wall_s": time.perf_counter() - t0, "size": suite,
-           "cell": CELLS[suite], **{k: v for k, v in STUDY[suite].items() if k != "seeds"},
+           "cell": CELL_KINDS[cell_kind][suite], "cell_kind": cell_kind,
+           **{k: v for k, v in STUDY[suite].items() if k != "seeds"},
            "seeds": {str(k): list(v) for k, v in STUDY[suite]["seeds"].items()}}
-    _STUDY_CACHE[suite] = out
+    _STUDY_CACHE[key] = out
     return out
 
 
@@ -360,7 +373,7 @@ CLAIM_Z = 2.0
 #: (claim id, suite size) → (recorded outcome, why): measured by the runs of the named
 #: suite size (``size(suite)``); a change of outcome fails the run and is re-argued in
 #: the commit that changes it.
-RECORDED: dict[tuple[str, str], tuple[str, str]] = {
+RECORDED: dict[tuple[str, ...], tuple[str, str]] = {
     # the quick-size study (half-size cell H = 20, φ = 0.1, 0.3, 20 strain units, one seed;
     # run by the standard suite), recorded 2026-12-20
     ("eta-rises-phi", "quick"): (
@@ -400,13 +413,14 @@ def _significant(d: float, sigma: float, n: int) -> bool | None:
 def _claim(claim_id: str, st: dict[str, Any], found: str, detail: str) -> Metric:
     from benchmarks.registry import claim_metric
 
-    key = (claim_id, st["size"])
+    cell = st.get("cell_kind", "rows")
+    key = (claim_id, st["size"]) if cell == "rows" else (claim_id, st["size"], cell)
     if key not in RECORDED:
-        return claim_metric(claim_id, "rows", found, None,
-                            "no outcome recorded for this suite size yet (information)",
-                            detail=detail, label=f"{st['size']} study")
+        return claim_metric(claim_id, cell, found, None,
+                            "no outcome recorded for this suite size and cell yet "
+                            "(information)", detail=detail, label=f"{st['size']} study")
     recorded, why = RECORDED[key]
-    return claim_metric(claim_id, "rows", found, recorded, why, detail=detail,
+    return claim_metric(claim_id, cell, found, recorded, why, detail=detail,
                         label=f"{st['size']} study")
 
 

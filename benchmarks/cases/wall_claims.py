@@ -1,7 +1,8 @@
 """The paper's single-fiber claims (Figs 3-8a) decided from wall-study runs, as checks.
 
 :func:`claim_metrics` turns the reduced runs of :func:`benchmarks.cases.wall_study.run_fiber`
-for one cell (``"rows"``: the paper's row walls; ``"planes"``: smooth no-slip planes) into
+for one cell (``"rows"``: the paper's row walls; ``"planes"``: smooth no-slip planes;
+``"periodic planes"``: smooth planes periodic along them) into
 one :func:`benchmarks.registry.claim_metric` per claim (ids of ``benchmarks/claims.py``)
 and aspect ratio.  Each compares the outcome measured now with the outcome recorded in
 :data:`RECORDED` with its measured cause, so a change of outcome fails the run and must be
@@ -68,6 +69,10 @@ _rec("eta-angle", "rows", (4,), "reproduced", "max near 45° (folded), min near 
 _rec("eta-angle", "planes", (4,), "reproduced", "max near 45° (folded), min near 0°/90°")
 for _c in ("lift-angle", "torque-45", "torque-zero-ends"):
     _rec(_c, "planes", (2, 4, 6, 8), "not defined", _NOT_DEFINED)
+    _rec(_c, "periodic planes", (2, 4, 6, 8), "not defined",
+         "a periodic cell leaves the mean pressure free, so the normal force on one wall is "
+         "not defined (only the sum over both, −Σ F_y, is: sd.boundaries.periodic_planes), "
+         "nor the torque of a body on one wall")
 _rec("lift-angle", "rows", (4,), "reproduced", "F_y largest near 60°, small at 0° and 90°")
 _rec("torque-45", "rows", (4,), "reproduced", "|T_z| largest near 45° (folded)")
 _rec("torque-zero-ends", "rows", (4,), "not reproduced",
@@ -123,7 +128,7 @@ def _outcome(parts: list[bool]) -> str:
 def evaluate(rows: list[dict[str, Any]], cell: str) -> list[tuple[str, int, str, str]]:
     """(claim id, a_r (0: across a_r), found outcome, detail) from one cell's runs."""
     out: list[tuple[str, int, str, str]] = []
-    planes = cell == "planes"
+    planes = cell in ("planes", "periodic planes")
     ars = sorted({r["a_r"] for r in rows})
     per: dict[int, dict[str, Any]] = {}
     for a in ars:

@@ -45,12 +45,17 @@ def run_fiber(a_r: int, L2l: float, dt_gamma: float = 0.1, spacing: float = 2.0,
     ``model="plane"``: the same run between smooth no-slip planes (sd.Walls(model=
     "plane")): no slip, so the cell's shear rate is the nominal 2U/H; the wall lift and
     torque are not defined for infinite planes (NaN, see sd.boundaries.planes) and left out.
+    ``model="periodic"``: between smooth planes periodic in x and z (L_x = 80, L_z = 8,
+    sd.boundaries.periodic_planes); lift and torque per wall are not defined there either.
     """
     from benchmarks.cases.walls import profile_fit, unbounded_period
     from sd.boundaries.rows import empty_cell_torque
 
-    walls = sd.Walls(gap=GAP, spacing=spacing, model=model)
-    plane = model == "plane"
+    if model == "periodic":  # smooth planes periodic in x and z (the default 80 × 8 cell)
+        walls = sd.Walls(gap=GAP, model="plane", length=80.0, depth=8.0)
+    else:
+        walls = sd.Walls(gap=GAP, spacing=spacing, model=model)
+    plane = model in ("plane", "periodic")
     g = walls.shear_rate
     fit = {"gamma_ratio": 1.0} if plane else profile_fit(walls, np.linspace(8.0, GAP - 8.0, 7))
     g_cell = fit["gamma_ratio"] * g
@@ -305,8 +310,9 @@ def wall_study_fem(ctx: RunContext) -> CaseResult:
 @register(
     "wall_models",
     suite="standard",
-    solver="sd, one lubricated fiber between the paper's row walls and between smooth "
-    "planes (sd.Walls(model='plane'): RPB far field + exact sphere-plane near field)",
+    solver="sd, one lubricated fiber between the paper's row walls, between smooth planes "
+    "(sd.Walls(model='plane'): RPB far field + exact sphere-plane near field) and between "
+    "smooth planes periodic in x and z (length=80, depth=8)",
     reference="unbounded SD period at the cell's shear rate (far from the walls); otherwise "
     "the two wall models against each other",
     description="Row walls against plane walls: period against L/2l, pole vaulting, "
@@ -319,13 +325,13 @@ def wall_models(ctx: RunContext) -> CaseResult:
     ars = (2, 4, 8) if full else (4,)
     pos = POSITIONS if full else (0.75, 5.0)
     periods = 2.0 if full else 1.0
-    jobs = [(a, p, 0.1, 2.0, periods, m) for m in ("spheres", "plane") for a in ars
-            for p in pos]
+    jobs = [(a, p, 0.1, 2.0, periods, m) for m in ("spheres", "plane", "periodic")
+            for a in ars for p in pos]
     workers = min(2, os.cpu_count() or 1)
     ctx.progress(f"{len(jobs)} runs on {workers} worker(s)")
     rows = run_many(jobs, workers)
     for r in rows:
-        if r["model"] == "plane":  # not defined on infinite planes (sd.boundaries.planes)
+        if r["model"] in ("plane", "periodic"):  # not defined per wall (sd.boundaries.planes)
             for k in ("fy_max", "fy_angle", "fy_min", "fy_min_angle", "fy_at_0_90", "tz_max",
                       "tz_angle"):
                 r[k] = None
@@ -336,9 +342,12 @@ def wall_models(ctx: RunContext) -> CaseResult:
     for a in ars:
         for p in pos:
             rs, rp = by[("spheres", a, p)], by[("plane", a, p)]
+            rq = by[("periodic", a, p)]
             tag = f"a_r={a} L/2l={p:g}"
             table.append({"a_r": a, "L2l": p,
                           "T_rows": rs["T_over_unbounded"], "T_plane": rp["T_over_unbounded"],
+                          "T_periodic": rq["T_over_unbounded"],
+                          "amp_periodic": rq["amplitude"], "eta_periodic": rq["eta_mean"],
                           "amp_rows": rs["amplitude"], "amp_plane": rp["amplitude"],
                           "drift_rows": rs["y_drift_per_period"],
                           "drift_plane": rp["y_drift_per_period"],
@@ -368,8 +377,17 @@ def wall_models(ctx: RunContext) -> CaseResult:
                 reason=f"information: rows {rs['eta_mean']:.5f}, plane {rp['eta_mean']:.5f} "
                 "(nominal area Lx·Lz = 80·8 per fiber in both)"))
     metrics += claim_metrics([r for r in rows if r["model"] == "plane"], "planes")
+    metrics += claim_metrics([r for r in rows if r["model"] == "periodic"], "periodic planes")
+    for a in ars:
+        for p in pos:
+            rp, rq = by[("plane", a, p)], by[("periodic", a, p)]
+            metrics.append(info_metric(
+                f"a_r={a} L/2l={p:g}: periodic/isolated planes period",
+                rq["T_over_unbounded"] / rp["T_over_unbounded"], 1.0,
+                reason="what the cell's periodic images (L_x = 80, L_z = 8) do to one fiber"))
     claims = {m: _claims_table([r for r in rows if r["model"] == m], c)
-              for m, c in (("spheres", "rows"), ("plane", "planes"))}
+              for m, c in (("spheres", "rows"), ("plane", "planes"),
+                           ("periodic", "periodic planes"))}
     return CaseResult(
         metrics=metrics,
         params={"gap": GAP, "a_r": list(ars), "positions": list(pos), "dt_gamma": 0.1,

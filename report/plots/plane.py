@@ -144,6 +144,16 @@ def wall_models_text(case: dict[str, Any]) -> str:
               f"{r['amp_rows']:.3g} | {r['amp_plane']:.3g} | {r['eta_rows']:.5f} | "
               f"{r['eta_plane']:.5f} | {r['eta_angle_rows']:.0f}° | {r['eta_angle_plane']:.0f}° |"
               for r in table]
+    if table and "T_periodic" in table[0]:
+        lines += ["", "**The near-wall period in three cells** (T γ̇_cell/T_unbounded; a "
+                  "Lees–Edwards bulk cell has no wall: 1 by construction, the fiber's "
+                  "unbounded SD period).", "",
+                  "| a_r | L/2l | paper's rows | periodic no-slip planes (80 × 8) | isolated "
+                  "planes | Lees–Edwards bulk | amplitude periodic [a] | mean η_r periodic |",
+                  "|---|---|---|---|---|---|---|---|"]
+        lines += [f"| {r['a_r']} | {r['L2l']:g} | {r['T_rows']:.4f} | {r['T_periodic']:.4f} | "
+                  f"{r['T_plane']:.4f} | 1 | {r['amp_periodic']:.3g} | {r['eta_periodic']:.5f} |"
+                  for r in table]
     claims = case["data"].get("claims")
     if claims:
         plane = {c["paper"]: c for c in claims["plane"]}

@@ -48,8 +48,9 @@ class PeriodicPlanes(Planes):
 
     @property
     def cell(self) -> np.ndarray:
-        """(L_x, ∞, L_z): periodic along the planes."""
-        return np.array([self.walls.length, np.inf, self.walls.depth])
+        """(L_x, 1e9, L_z): periodic along the planes; the y "period" is far beyond the gap
+        (the minimum-image and periodic-tree code then never wraps y)."""
+        return np.array([self.walls.length, 1e9, self.walls.depth])
 
     def the_split(self) -> SlabSplit:
         """The Ewald split in use."""
@@ -67,9 +68,7 @@ class PeriodicPlanes(Planes):
 
     def pair_rules(self, t: float) -> dict:
         """Periodic in x and z; each pair once at its nearest image."""
-        w = self.walls
-        return {"box": np.array([w.length, 1e9, w.depth]), "nearest_image_only": True,
-                "shear": 0.0}
+        return {"box": self.cell, "nearest_image_only": True, "shear": 0.0}
 
 
 #: The model's name in :data:`sd.boundaries.MODELS`.

@@ -1,0 +1,125 @@
+"""The paper's suspension study in the periodic no-slip plane cell (issue 19), beside the
+paper's row cell and a Lees–Edwards bulk cell.
+
+``periodic_plane_suspensions`` (standard): the runs of the suspension study
+(:func:`benchmarks.cases.suspension_common.study`: spheres, a_r = 2, 4 at the study's areal
+fractions, AB2, the paper's repulsion, MSER cut and block-averaged error bars) in the same
+cell with smooth planes periodic in x and z, the paper's claims decided on them, and one
+table of η_r(φ) in three cells: the paper's rows (wall force), the periodic planes (wall
+force = particle stress there, exactly) and a sheared Lees–Edwards bulk cell of the same
+L_x × H × L_z holding the same bodies (particle stress, Batchelor), integrated alike.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+import sd
+from benchmarks.cases.suspension_common import (
+    BODIES,
+    CHUNK_GAMMA,
+    DT,
+    REPULSION,
+    RETRY_WINDOW_GAMMA,
+    STUDY,
+    _label,
+    build_system,
+    fraction_claims,
+    integrate,
+    pool_map,
+    size,
+    study,
+    study_jobs,
+    time_claims,
+)
+from benchmarks.registry import CaseResult, Metric, RunContext, info_metric, register
+from sd.runs.timeseries import block_average
+
+
+def bulk_run(spec: dict[str, Any]) -> dict[str, Any]:
+    """The bodies of one study run placed in a sheared Lees–Edwards cell of the same
+    L_x × H × L_z (no walls), integrated as the study's runs (AB2, Δt = DT, the overlap
+    fallback of :func:`benchmarks.cases.suspension_common.integrate`); η_r from the
+    particle stress, block-averaged over the second half."""
+    cell = spec["cell"]
+    s0 = build_system(cell, spec["a_r"], spec["phi"], spec["seed"])
+    H, Lx, Lz = cell["gap"], cell["length"], cell["depth"]
+    g = 2.0 / H  # the walls' γ̇ = 2U/H with U = 1
+    rep = sd.Repulsion(F0=REPULSION["F0"], tau=REPULSION["tau"])
+    # L_z = 8 needs a pair cut-off below L_z/2; 3.95 keeps fibers' second neighbours (at 4)
+    # out for every pair alike (as suspension_bulk_vs_walls)
+    system = sd.System(fibers=s0.fibers, spheres=s0.spheres, box=sd.Box(Lx, H, Lz),
+                       flow=sd.SimpleShear(g), repulsion=rep, lubrication_cutoff=3.95)
+    pieces, retries, _ = integrate(system, spec["strain"] / g, DT, CHUNK_GAMMA / g,
+                                   RETRY_WINDOW_GAMMA / g)
+    t = np.concatenate([p.t for p in pieces])
+    eta = np.concatenate([np.asarray(p.viscosity_stresslet) for p in pieces])
+    t, idx = np.unique(t, return_index=True)
+    eta = eta[idx]
+    half = t >= 0.5 * t[-1]
+    b = block_average(eta[half])
+    return {"a_r": spec["a_r"], "phi": spec["phi"], "seed": spec["seed"],
+            "eta_s_mean": float(b.mean), "eta_s_sem": float(b.sem), "retries": retries,
+            "trace": {"strain": (t * g)[::4].tolist(), "eta_s": eta[::4].tolist()}}
+
+
+def _cost(spec: dict[str, Any]) -> float:
+    return spec["phi"] * spec["a_r"] ** 0.5
+
+
+@register(
+    "periodic_plane_suspensions",
+    suite="standard",
+    solver="sd between smooth no-slip planes periodic in x and z (the study's cell: "
+    "sd.Walls(model='plane', length, depth)), random monolayers, AB2, paper eq 7 repulsion; "
+    "the same bodies in a Lees-Edwards cell",
+    reference="exact: wall-force η_r = particle-stress η_r between smooth planes (reciprocal "
+    "theorem); the paper's claims (Figs 9-10) decided on the runs; otherwise the three "
+    "cells side by side (information)",
+    description="Figs 9-10 in the periodic no-slip cell: η_r(t), η_r(φ) with error bars, "
+    "the claims, and η_r(φ) in the rows / periodic planes / Lees-Edwards cells.",
+)
+def periodic_plane_suspensions(ctx: RunContext) -> CaseResult:
+    """The study's grid (quick size in the standard suite: H = 20, L_x = 40, L_z = 8,
+    φ = 0.1, 0.3, 20 strain units) in the periodic plane cell, the row cell and the bulk."""
+    st = study(ctx.suite, ctx, "periodic planes")
+    rows_st = study(ctx.suite, ctx)  # the row cell's (shared with suspension_viscosity_*)
+    jobs = study_jobs(ctx.suite, "periodic planes")
+    ctx.progress(f"Lees-Edwards: {len(jobs)} runs")
+    bulk = pool_map(bulk_run, jobs, min(2, len(jobs)), _cost)
+    metrics: list[Metric] = []
+    for r in st["runs"]:
+        tag = f"{_label(r['a_r'])} φ={r['phi']:g} seed {r['seed']}"
+        metrics.append(Metric(
+            f"{tag}: wall-force η_r − stresslet η_r (run mean)",
+            r["eta_mean"] - r["eta_s_mean"], 0.0, 1e-9, absolute=True, kind="consistency",
+            reason="between smooth planes the wall shear force of force- and torque-free "
+            "bodies is their stresslet sum (reciprocal theorem, exact; the repulsion's "
+            "virial is in the particle stress): round-off, accumulated over the run"))
+    pts = {(p["a_r"], p["phi"]): p for p in st["points"]}
+    rpts = {(p["a_r"], p["phi"]): p for p in rows_st["points"]}
+    bpts = {(b["a_r"], b["phi"]): b for b in bulk}
+    table = []
+    for a in BODIES:
+        for phi in STUDY[size(ctx.suite)]["phis"]:
+            p, q, b = pts[(a, phi)], rpts[(a, phi)], bpts[(a, phi)]
+            table.append({"bodies": _label(a), "phi": phi, "phi_actual": p["phi_actual"],
+                          "eta_rows": q["eta"], "eta_rows_err": q["eta_err"],
+                          "eta_rows_stresslet": q["eta_s"],
+                          "eta_periodic": p["eta"], "eta_periodic_err": p["eta_err"],
+                          "eta_bulk": b["eta_s_mean"], "eta_bulk_err": b["eta_s_sem"],
+                          "near_wall_fraction": p["near_wall_fraction"]})
+            metrics.append(info_metric(
+                f"{_label(a)} φ={phi:g}: η_r periodic planes", p["eta"], 1.0,
+                reason=f"± {p['eta_err']:.2g}; rows cell {q['eta']:.4f} ± {q['eta_err']:.2g} "
+                f"(wall force), Lees-Edwards {b['eta_s_mean']:.4f} ± {b['eta_s_sem']:.2g}"))
+    metrics += fraction_claims(st) + time_claims(st)
+    return CaseResult(
+        metrics=metrics,
+        params={"cell": st["cell"], "areal fractions": list(st["phis"]),
+                "strain": st["strain"], "study wall time [s]": round(st["wall_s"], 1)},
+        data={"runs": st["runs"], "points": st["points"], "three_cell": table,
+              "bulk": bulk, "suite": ctx.suite},
+    )

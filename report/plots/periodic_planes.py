@@ -1,0 +1,151 @@
+"""Report figures and tables of the periodic no-slip plane cell (issue 19):
+``periodic_plane_cell``, ``periodic_plane_convergence``, ``periodic_plane_speed`` and
+``periodic_plane_suspensions`` (η_r(t), η_r(φ) in three cells, and which cell to use)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from report.figures import figure_for, save_figure, section_text_for
+from report.style import legend, panels
+
+_BODY = {"spheres": 1, "a_r=2": 2, "a_r=4": 4}
+_CELL = {"rows": "paper rows", "periodic": "periodic planes", "bulk": "Lees–Edwards"}
+
+
+@figure_for("periodic_plane_suspensions")
+def three_cells(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
+    """η_r(φ) with error bars in the three cells, and η_r(t) in the periodic cell."""
+    tab = case["data"]["three_cell"]
+    fig, axes = panels(1, 2, width=11.0, height=4.2)
+    ax = axes[0][0]
+    for k, (lab, style) in enumerate((("rows", "s--"), ("periodic", "o-"), ("bulk", "^:"))):
+        for body in sorted({r["bodies"] for r in tab}, key=lambda b: _BODY.get(b, 9)):
+            rr = [r for r in tab if r["bodies"] == body]
+            phi = np.array([r["phi_actual"] for r in rr]) + 0.004 * (k - 1)
+            ax.errorbar(phi, [r[f"eta_{lab}"] for r in rr], [r[f"eta_{lab}_err"] for r in rr],
+                        fmt=style, ms=4, capsize=2, label=f"{body}, {_CELL[lab]}")
+    ax.set_xlabel("areal fraction φ [–]")
+    ax.set_ylabel("η_r [–]")
+    ax.set_title("η_r(φ): three cells, the same bodies")
+    legend(ax, fontsize=6)
+    ax = axes[0][1]
+    for r in case["data"]["runs"]:
+        tr = r["trace"]
+        ax.plot(tr["strain"], tr["eta"], lw=0.8,
+                label=f"{'spheres' if r['a_r'] == 1 else 'a_r=' + str(r['a_r'])} φ={r['phi']:g}")
+    ax.set_xlabel("strain γ̇t [–]")
+    ax.set_ylabel("η_r (wall force) [–]")
+    ax.set_title("η_r(t) between periodic no-slip planes (Fig 9 analogue)")
+    legend(ax, fontsize=6)
+    return [(save_figure(fig, outdir, "periodic_plane_suspensions.png"),
+             "Left: steady η_r against φ in the paper's row cell (wall force), between smooth "
+             "no-slip planes periodic in x and z (wall force = particle stress) and in a "
+             "Lees–Edwards bulk cell of the same size (particle stress), same bodies, same "
+             "integration; error bars block-averaged. Right: η_r(t) in the periodic plane "
+             "cell (the paper's Fig 9 in a correct wall cell).")]
+
+
+@section_text_for("periodic_plane_suspensions")
+def three_cell_table(case: dict[str, Any]) -> str:
+    """The η_r(φ) table in three cells and which cell to use."""
+    tab = case["data"]["three_cell"]
+    lines = ["**η_r(φ) in three cells** (same random bodies, same AB2 integration and "
+             "repulsion; ± block-averaged errors).", "",
+             "| bodies | φ | paper's rows (wall force) | periodic no-slip planes | "
+             "Lees–Edwards bulk | periodic − rows | periodic − bulk |",
+             "|---|---|---|---|---|---|---|"]
+    for r in tab:
+        d1 = r["eta_periodic"] - r["eta_rows"]
+        d2 = r["eta_periodic"] - r["eta_bulk"]
+        lines.append(f"| {r['bodies']} | {r['phi_actual']:.3f} | {r['eta_rows']:.4f} ± "
+                     f"{r['eta_rows_err']:.2g} | {r['eta_periodic']:.4f} ± "
+                     f"{r['eta_periodic_err']:.2g} | {r['eta_bulk']:.4f} ± "
+                     f"{r['eta_bulk_err']:.2g} | {d1:+.4f} | {d2:+.4f} |")
+    lines += ["", recommendation(tab)]
+    return "\n".join(lines)
+
+
+def recommendation(tab: list[dict[str, Any]] | None = None) -> str:
+    """Which cell a researcher should use for what, and why (with the run's numbers)."""
+    s = ("**Which cell to use.** *Wall effects and wall-bounded rheology*: the periodic "
+         "no-slip planes (`sd.Walls(model='plane', length=Lx, depth=Lz)`). Their walls do "
+         "not slip (the empty cell is Couette flow exactly), the near field is the exact "
+         "sphere–plane solution, a 4-chain near a wall matches the BEM to ≤ 0.2 % in Ω "
+         "(`periodic_plane_cell`), the wall-force η_r equals the particle-stress η_r "
+         "exactly, and the cell is a suspension at areal fraction φ, not a finite cluster. "
+         "*Reproducing the paper*: the row cell (the default), which is the paper's model "
+         "with its slip (γ̇_cell = 0.909·2U/H at L_z = 8) and its wall force diluted by the "
+         "pure-fluid layer. *Bulk rheology without walls*: the Lees–Edwards cell. "
+         "*Cost*: the periodic planes' far field is dense (Ewald split, `tol`), "
+         "about 2–3× the row cell per solve at 300 spheres on two cores "
+         "(`periodic_plane_speed`).")
+    if tab:
+        dense = [r for r in tab if r["phi"] >= 0.3]
+        if dense:
+            d = np.mean([r["eta_periodic"] - r["eta_rows"] for r in dense])
+            s += (f" In this run the periodic planes give η_r {'above' if d > 0 else 'below'} "
+                  f"the rows by {abs(d):.3f} on average at φ = 0.3.")
+    return s
+
+
+@section_text_for("periodic_plane_convergence")
+def convergence_text(case: dict[str, Any]) -> str:
+    """Error against cost of tol; image sums; cell size; Δt."""
+    d = case["data"]
+    lines = ["**Error control of the periodic far field** (max |M − M(tol = 1e-13)|/max|M|, "
+             "a φ = 0.2 sphere suspension in the default cell; time of one "
+             "mobility build on two cores).", "",
+             "| tol | error | time [s] | Fourier modes | ρ_c | w |", "|---|---|---|---|---|---|"]
+    lines += [f"| {r['tol']:g} | {r['error']:.2e} | {r['time_s']:.3f} | {r['modes']} | "
+              f"{r['rho_c']:.1f} | {r['w']:.3f} |" for r in d.get("tol_sweep", [])]
+    rows = d.get("image_sum_absolute", [])
+    if rows:
+        lines += ["", "**Against the direct image sum** (absolute, k = 0 term included; "
+                  "relative max error of the 3 × 3 block).", "",
+                  "| cell | R | pair block | self block |", "|---|---|---|---|"]
+        lines += [f"| {r['cell']} | {r['R']:.0f} | {r['pair']:.2e} | {r['self']:.2e} |"
+                  for r in rows]
+    rows = d.get("cell_size", [])
+    if rows:
+        ref = rows[-1]
+        lines += ["", "**Cell size** (a 4-chain at L/2l = 0.75, H = 40; the periodic "
+                  "images' effect, against isolated planes).", "",
+                  "| L_x | L_z | Ω(0)/γ̇ | Ω(90°)/γ̇ | Ω(0) rel. to isolated |",
+                  "|---|---|---|---|---|"]
+        for r in rows:
+            rel = r["omega_0"] / ref["omega_0"] - 1.0
+            lines.append(f"| {r['Lx']:g} | {r['Lz']:g} | {r['omega_0'] * 20:.6f} | "
+                         f"{r['omega_90'] * 20:.6f} | {rel:+.2e} |")
+    rows = d.get("dt", [])
+    if rows:
+        lines += ["", "**Time step** (RK4, a 4-chain's period):", "",
+                  "| Δtγ̇ | γ̇T |", "|---|---|"]
+        lines += [f"| {r['dt_gamma']:g} | {r['T_gamma']:.6f} |" for r in rows]
+    return "\n".join(lines)
+
+
+@section_text_for("periodic_plane_speed")
+def speed_text(case: dict[str, Any]) -> str:
+    """Solve times and the cost exponent."""
+    d = case["data"]
+    lines = [f"**Speed** (two cores, best of 3): 300 spheres in the default cell "
+             f"{d['t300_periodic']:.3f} s (row cell {d['t300_rows']:.3f} s, ratio "
+             f"{d['t300_periodic'] / d['t300_rows']:.2f}); a fiber of 8 "
+             f"{1e3 * d['t_fiber8']:.1f} ms.", "", "| N | L_x | one solve [s] |",
+             "|---|---|---|"]
+    lines += [f"| {r['N']} | {r['Lx']:.0f} | {r['time_s']:.3f} |" for r in d["rows"]]
+    n = [r["N"] for r in d["rows"]]
+    t = [r["time_s"] for r in d["rows"]]
+    if len(n) > 1:
+        p = float(np.polyfit(np.log(n), np.log(t), 1)[0])
+        lines += ["", f"Cost exponent over N = {n[0]} … {n[-1]}: {p:.2f} (dense far field "
+                  "∝ N², Cholesky ∝ N³)."]
+    return "\n".join(lines)
+
+
+__all__ = ["three_cells", "three_cell_table", "recommendation", "convergence_text",
+           "speed_text"]
