@@ -43,11 +43,12 @@ def test_toml_plane_length_is_periodic(tmp_path) -> None:
     from sd.runs.config import load_config
 
     p = tmp_path / "c.toml"
-    p.write_text('[walls]\ngap = 20.0\nmodel = "plane"\nlength = 30.0\ndepth = 6.0\n'
+    t = '[time]\nt_end = 1.0\ndt = 0.5\n'
+    p.write_text(t + '[walls]\ngap = 20.0\nmodel = "plane"\nlength = 30.0\ndepth = 6.0\n'
                  '[[fibers]]\nn_spheres = 3\ncenter = [10.0, 8.0]\n')
     cfg = load_config(p)
     assert cfg.build_system().walls.periodic
-    p.write_text('[walls]\ngap = 20.0\nmodel = "plane"\n'
+    p.write_text(t + '[walls]\ngap = 20.0\nmodel = "plane"\n'
                  '[[fibers]]\nn_spheres = 3\ncenter = [10.0, 8.0]\n')
     assert not load_config(p).build_system().walls.periodic
 
@@ -120,3 +121,19 @@ def test_split_choice_is_sane() -> None:
     sp = ps.choose_split(40.0, 80.0, 8.0)
     assert 0.1 < sp.w < 4.0 and sp.rho_c == pytest.approx(2 * sp.c / sp.w)
     assert sp.k_max >= -math.log(sp.tol) / 40.0
+
+
+@pytest.mark.parametrize("mono", [True, False])
+def test_nearest_image_rpb_two_ways(mono: bool) -> None:
+    """The threaded nearest-image kernel and the copies of the unbounded-plane kernels
+    give the same matrix (two codes, one definition)."""
+    from sd.bodies.rigid import active_index
+
+    rng = np.random.default_rng(0)
+    n, H, Lx, Lz = 30, 10.0, 20.0, 8.0
+    x = np.column_stack([rng.uniform(-5, 25, n), rng.uniform(1.1, 8.9, n),
+                         np.zeros(n) if mono else rng.uniform(0, 8, n)])
+    c = active_index(n, True) if mono else None
+    a = ps.periodic_rpb(x, H, Lx, Lz, c, kernel=True)
+    b = ps.periodic_rpb(x, H, Lx, Lz, c, kernel=False)
+    assert np.abs(a - b).max() < 1e-12 * np.abs(a).max()

@@ -232,6 +232,25 @@ def periodic_plane_cell(ctx: RunContext) -> CaseResult:
             "2e-9 at R = 100, 200, 400 in the dense cell)"))
     data["image_sum"] = rows2
 
+    # -- the k = 0 term: the mean flow of a net force per cell
+    H, Lx, Lz, y, y0 = 10.0, 12.0, 8.0, 3.0, 6.5
+    gx, gz = np.meshgrid((np.arange(24) + 0.5) * Lx / 24, (np.arange(16) + 0.5) * Lz / 16)
+    pts = np.column_stack([gx.ravel(), np.full(gx.size, y), gz.ravel()])
+    P = ps.periodic_oseen(np.vstack([[0.0, y0, 0.0], pts]), ps.SlabSplit(H, Lx, Lz, 0.8))
+    mean_flow = y * (H - y0) / (H * Lx * Lz)
+    for c, lab in ((0, "x"), (2, "z")):
+        metrics.append(Metric(
+            f"mean u_{lab} over a period of a unit F_{lab} per cell (y = 3, y0 = 6.5, H = 10)",
+            float(np.mean(P[3 + c::3, c])), mean_flow, 1e-8,
+            reason="exact (Poisson): the cell average of the periodic field is its k = 0 "
+            "term, the Couette-channel mean flow F y_<(H − y_>)/(H A) of a net force with "
+            "the walls at rest; the trapezoid average over 24 × 16 points is spectrally "
+            "accurate (measured 8e-11); 1e-8 = 10 × tol"))
+    metrics.append(Metric("mean u_y over a period of a unit F_y per cell",
+                          float(np.mean(P[4::3, 1])), 0.0, 1e-10, absolute=True,
+                          reason="exact: no mean flow through the walls (incompressible, "
+                          "u_y = 0 on both), the pressure carries a net normal force"))
+
     # -- independence of the Ewald split
     rng = np.random.default_rng(3)
     x = np.column_stack([rng.uniform(0, 20, 6), rng.uniform(1.05, 8.95, 6), rng.uniform(0, 8, 6)])

@@ -573,16 +573,73 @@ def _check(x: np.ndarray, H: float) -> np.ndarray:
     return x
 
 
+def _sphere_of(n: int, c: np.ndarray) -> np.ndarray:
+    """The sphere each grand-layout index of ``c`` ([F 3n | T 3n | S 5n]) belongs to."""
+    return np.where(c < 3 * n, c // 3, np.where(c < 6 * n, (c - 3 * n) // 3, (c - 6 * n) // 5))
+
+
+#: From this many spheres on, :func:`periodic_rpb` uses its own threaded kernel (one pass,
+#: ~6× faster at 300 spheres); below, the copies of :func:`_rpb_by_copies` (no compile of a
+#: second copy of the Blake blocks: ~18 s saved on a cold start)
+RPB_KERNEL_MIN_SPHERES = 150
+
+
 def periodic_rpb(x: np.ndarray, H: float, Lx: float, Lz: float,
-                 components: np.ndarray | None = None) -> np.ndarray:
+                 components: np.ndarray | None = None, kernel: bool | None = None
+                 ) -> np.ndarray:
     """M_RPB of the spheres at ``x`` with each pair at its nearest periodic image (FTS,
-    layout of :func:`sd.farfield.mobility.grand_mobility`)."""
+    layout of :func:`sd.farfield.mobility.grand_mobility`); ``kernel``: force the threaded
+    kernel (True) or the copies (False); None: by size (:data:`RPB_KERNEL_MIN_SPHERES`)."""
     x = _check(x, H)
     n = x.shape[0]
     c = np.arange(11 * n) if components is None else np.asarray(components, dtype=np.int64)
-    where = position_map(11 * n, c)
-    return _rpb_kernel(x, float(H), float(Lx), float(Lz), BASIS, _BLAKE_SCALE, SIGNS, where,
-                       c.size)
+    if kernel is None:
+        kernel = n >= RPB_KERNEL_MIN_SPHERES
+    if kernel:
+        where = position_map(11 * n, c)
+        return _rpb_kernel(x, float(H), float(Lx), float(Lz), BASIS, _BLAKE_SCALE, SIGNS,
+                           where, c.size)
+    return _rpb_by_copies(x, H, Lx, Lz, c)
+
+
+def _rpb_by_copies(x: np.ndarray, H: float, Lx: float, Lz: float, c: np.ndarray
+                   ) -> np.ndarray:
+    """:func:`periodic_rpb` from the unbounded-plane kernels
+    (:func:`sd.farfield.blake.blake_mobility`) on up to four copies of the configuration:
+    wrapped into the cell, and with the spheres of the cell's lower half moved up by one
+    period in x and/or z; a pair's block is taken from the copy in which its separation is
+    the nearest image (the spheres of the monolayer share one z, so usually two copies).
+    """
+    from sd.farfield.blake import blake_mobility
+
+    x = x.copy()
+    n = x.shape[0]
+    L = {0: float(Lx), 2: float(Lz)}
+    for ax, period in L.items():
+        x[:, ax] = np.mod(x[:, ax], period)
+        x[x[:, ax] >= period, ax] = 0.0
+    low = {ax: x[:, ax] < 0.5 * L[ax] for ax in L}
+    axes = [ax for ax in L if np.ptp(x[:, ax]) > 0.5 * L[ax]]  # else no pair wraps
+    owner = _sphere_of(n, c)
+    planes = ((0.0, 1), (float(H), -1))
+    best = None
+    out = np.zeros((c.size, c.size))
+    for k in range(2 ** len(axes)):
+        shift = {ax: (k >> b) & 1 for b, ax in enumerate(axes)}
+        xv = x.copy()
+        ok = np.ones((n, n), dtype=bool)
+        for ax in axes:
+            xv[:, ax] += shift[ax] * L[ax] * low[ax]
+            d = xv[:, None, ax] - xv[None, :, ax]
+            ok &= np.abs(d) <= 0.5 * L[ax] + 1e-12 * L[ax]
+        take = ok if best is None else ok & ~best
+        if not take.any():
+            continue
+        M = blake_mobility(xv, planes, components=c)
+        sel = take[owner[:, None], owner[None, :]]
+        out[sel] = M[sel]
+        best = take if best is None else best | take
+    return out
 
 
 _COMPS = ("LL", "TT", "yy", "Ly", "yL")
@@ -702,6 +759,8 @@ def periodic_plane_mobility(x: np.ndarray, H: float, Lx: float, Lz: float,
     x = _check(x, H)
     n = x.shape[0]
     c = np.arange(11 * n) if components is None else np.asarray(components, dtype=np.int64)
+    if n == 0:
+        return np.zeros((c.size, c.size))
     M = periodic_rpb(x, H, Lx, Lz, c)
     sp = choose_split(H, Lx, Lz) if split is None else split
     Q = oseen_remainder(x, sp)
