@@ -348,11 +348,7 @@ def _real_sum(x: np.ndarray, H: float, Lx: float, Lz: float, rho_c: float, kq: n
         g = np.empty(5)
         blk = np.zeros((3, 3))
         for j in range(i, n):
-            for q in range(nq):
-                e, el, eu = _pair_exps(kq[q], ex[q], i, j, x[i, 1], x[j, 1], H)
-                _frame(kq[q], x[i, 1], x[j, 1], H, e, el, eu, g)
-                for c in range(5):
-                    gq[q, c] = g[c] * wq[q] * chi[q]
+            have_g = False  # the transforms on the nodes, built when an image needs them
             for a in range(3):
                 for b in range(3):
                     blk[a, b] = 0.0
@@ -369,6 +365,13 @@ def _real_sum(x: np.ndarray, H: float, Lx: float, Lz: float, rho_c: float, kq: n
                     rho = math.sqrt(r0 * r0 + r2 * r2)
                     if rho >= rho_c:
                         continue
+                    if not have_g:
+                        for q in range(nq):
+                            e, el, eu = _pair_exps(kq[q], ex[q], i, j, x[i, 1], x[j, 1], H)
+                            _frame(kq[q], x[i, 1], x[j, 1], H, e, el, eu, g)
+                            for c in range(5):
+                                gq[q, c] = g[c] * wq[q] * chi[q]
+                        have_g = True
                     nearest = p == 0 and l == 0
                     if nearest:
                         in_w = True
