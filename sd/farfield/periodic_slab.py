@@ -423,10 +423,12 @@ def _residual_terms(q: float, Cc: np.ndarray, a_exp: np.ndarray, dq: np.ndarray,
 
 @numba.njit(cache=True, parallel=True)
 def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarray,
-                 chi: np.ndarray, rc_index: np.ndarray, D: np.ndarray, bc: np.ndarray,
-                 gr_index: np.ndarray, gr: np.ndarray, Cc: np.ndarray, a_exp: np.ndarray,
-                 dq: np.ndarray) -> np.ndarray:
-    """(1/A) Σ_{k≠0} [B̂χ + r̂] e^{ik·r} + the k = 0 mean flow (3n × 3n).  The residual r̂:
+                 chi: np.ndarray, wm: np.ndarray, rc_index: np.ndarray, D: np.ndarray,
+                 bc: np.ndarray, gr_index: np.ndarray, gr: np.ndarray, Cc: np.ndarray,
+                 a_exp: np.ndarray, dq: np.ndarray) -> np.ndarray:
+    """(1/A) Σ_{k≠0} [B̂χ + r̂] e^{ik·r} + the k = 0 mean flow (3n × 3n); ``wm`` the
+    modes' weights (2: a folded ±k_z pair of a monolayer, ``chi`` already weighted; its
+    odd components are left out).  The residual r̂:
     closed-form terms (``rc_index``, ``D``, ``bc``: :func:`_residual_plan`) or precomputed
     k r̂ (``gr_index``, ``gr`` (modes, pairs i ≤ j row-major, 5))."""
     n = x.shape[0]
@@ -480,7 +482,7 @@ def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarr
                 gi = gr_index[m]
                 if gi >= 0:
                     for c in range(5):
-                        g[c] += gr[gi, p, c]
+                        g[c] += wm[m] * gr[gi, p, c]
                 r = rc_index[m]
                 if r >= 0:
                     if on_the_fly:
@@ -496,7 +498,7 @@ def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarr
                         ee = eb * ec
                         for c in range(5):
                             d = Dm[c, tt]
-                            g[c] += ee * (d[0] + d[1] * u + d[2] * s + d[3] * us)
+                            g[c] += wm[m] * ee * (d[0] + d[1] * u + d[2] * s + d[3] * us)
                 # cos, sin of k·(x_i − x_j)
                 cs = (ph[m, 0, i] * ph[m, 0, j] + ph[m, 1, i] * ph[m, 1, j]) * 2.0 / (A * k)
                 sn = (ph[m, 1, i] * ph[m, 0, j] - ph[m, 0, i] * ph[m, 1, j]) * 2.0 / (A * k)
@@ -504,12 +506,13 @@ def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarr
                 sk = kz[m] / k
                 xx += cs * (ck * ck * g[0] + sk * sk * g[1])
                 zz += cs * (sk * sk * g[0] + ck * ck * g[1])
-                xz += cs * ck * sk * (g[0] - g[1])
                 yy += cs * g[2]
                 xy -= sn * ck * g[3]
-                zy -= sn * sk * g[3]
                 yx -= sn * ck * g[4]
-                yz -= sn * sk * g[4]
+                if wm[m] == 1.0:  # odd in k_z: cancels between ±k_z when folded
+                    xz += cs * ck * sk * (g[0] - g[1])
+                    zy -= sn * sk * g[3]
+                    yz -= sn * sk * g[4]
             # k = 0: the mean flow of a net force per cell between walls at rest
             lo = min(x[i, 1], x[j, 1])
             hi = max(x[i, 1], x[j, 1])
@@ -717,11 +720,18 @@ def oseen_remainder(x: np.ndarray, split: SlabSplit) -> np.ndarray:
     minus the superposed Blake tensor at the nearest image (module docstring)."""
     x = _check(x, split.H)
     kx, kz = _modes(split.Lx, split.Lz, split.k_max)
+    wm = np.ones(kx.size)
+    if x.shape[0] and np.ptp(x[:, 2]) == 0.0:
+        # a monolayer (one z): the modes (k_x, ±k_z) give the same even components and
+        # cancelling odd ones (sin(k_z Δz) = 0), so sum k_z ≥ 0 with weight 2
+        keep = (kz >= 0.0) | (kx == 0.0)
+        kx, kz = kx[keep], kz[keep]
+        wm = np.where((kx > 0.0) & (kz > 0.0), 2.0, 1.0)
     k = np.hypot(kx, kz)
     from scipy.special import erfc
 
     chi_m = 0.5 * erfc((k - split.k_m) / split.w)
-    F = _fourier_sum(x, split.H, split.Lx * split.Lz, kx, kz, chi_m,
+    F = _fourier_sum(x, split.H, split.Lx * split.Lz, kx, kz, chi_m * wm, wm,
                      *_residual_plan(x, split, k))
     kq, wq = _hankel_rule(split.k_filter, split.rho_c)
     chi_q = 0.5 * erfc((kq - split.k_m) / split.w)
