@@ -222,8 +222,8 @@ MUTATIONS: tuple[Mutation, ...] = (
              "periodic planes: the upper plane's Blake image transform, sign of its L-y "
              "coupling (the reflection y -> H - y)"),
     Mutation("periodic_residual_sign", "sd/farfield/periodic_slab.py",
-             "g[c] += ee * (d[0] + d[1] * u + d[2] * s + d[3] * us)",
-             "g[c] -= ee * (d[0] + d[1] * u + d[2] * s + d[3] * us)",
+             "g[c] += wm[m] * ee * (d[0] + d[1] * u + d[2] * s + d[3] * us)",
+             "g[c] -= wm[m] * ee * (d[0] + d[1] * u + d[2] * s + d[3] * us)",
              "periodic planes: sign of the two-wall residual's closed-form Fourier modes"),
     Mutation("periodic_nearest_image", "sd/farfield/periodic_slab.py",
              "ok &= np.abs(d) <= 0.5 * L[ax] + 1e-12 * L[ax]",
