@@ -63,6 +63,17 @@ _rec("period-rise", "planes", (4,), "reproduced",
 _rec("pole-vault", "rows", (4,), "reproduced", "amplitude ≫ far amplitude")
 _rec("pole-vault", "planes", (4,), "reproduced",
      "about half the rows' amplitude: the rows' bumps add to it")
+_rec("near-deviation", "periodic planes", (4,), "reproduced",
+     "T γ̇/T_unb = 1.069 at L/2l = 0.75 (isolated planes 1.065: the z-images at L_z = 8 "
+     "add 0.4 %)")
+_rec("period-rise", "periodic planes", (4,), "reproduced",
+     "1.069 near vs 0.983 at mid-gap (the fiber's own z-images at L_z = 8 speed it up far "
+     "from the walls); T/T_JHP = 0.989 there")
+_rec("pole-vault", "periodic planes", (4,), "reproduced",
+     "centroid amplitude 0.177a near (isolated planes 0.114a, rows 0.226a) vs 0 far")
+_rec("near-aligned", "periodic planes", (4,), "reproduced",
+     "the aligned fraction of the period grows (0.737 near vs 0.717 far)")
+_rec("eta-angle", "periodic planes", (4,), "reproduced", "max near 45° (folded), min near 0°")
 _rec("near-aligned", "rows", (4,), "reproduced", "the aligned fraction of the period grows")
 _rec("near-aligned", "planes", (4,), "reproduced", "the aligned fraction of the period grows")
 _rec("eta-angle", "rows", (4,), "reproduced", "max near 45° (folded), min near 0°/90°")
