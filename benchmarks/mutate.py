@@ -213,15 +213,15 @@ MUTATIONS: tuple[Mutation, ...] = (
              "a_new = a + h / 6.0 * (k1[1] + 2 * k2[1] + 2 * k2[1] + k4[1])",
              "RK4: the angle update uses stage 2 twice instead of stages 2 and 3"),
     # --- the periodic plane cell (sd.farfield.periodic_slab) ---------------------------
-    Mutation("periodic_k0_scale", "sd/farfield/periodic_slab.py",
+    Mutation("periodic_k0_scale", "sd/farfield/periodic_slab_kernels.py",
              "g1 = lo * (H - hi) / (H * A)", "g1 = 1.003 * lo * (H - hi) / (H * A)",
              "periodic planes: the k = 0 mean flow of a net force x 1.003"),
-    Mutation("periodic_upper_image_sign", "sd/farfield/periodic_slab.py",
+    Mutation("periodic_upper_image_sign", "sd/farfield/periodic_slab_kernels.py",
              "g[3] += sg * k * (2.0 * k * s * u - s + u) * ex / 4.0",
              "g[3] += k * (2.0 * k * s * u - s + u) * ex / 4.0",
              "periodic planes: the upper plane's Blake image transform, sign of its L-y "
              "coupling (the reflection y -> H - y)"),
-    Mutation("periodic_residual_sign", "sd/farfield/periodic_slab.py",
+    Mutation("periodic_residual_sign", "sd/farfield/periodic_slab_kernels.py",
              "g[c] += wm[m] * ee * (d[0] + d[1] * u + d[2] * s + d[3] * us)",
              "g[c] -= wm[m] * ee * (d[0] + d[1] * u + d[2] * s + d[3] * us)",
              "periodic planes: sign of the two-wall residual's closed-form Fourier modes"),
