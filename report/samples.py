@@ -156,6 +156,17 @@ def _susp_points() -> list[dict[str, Any]]:
             for a in (1, 2, 4) for phi in (0.05, 0.1, 0.2, 0.3)]
 
 
+def _periodic_suspensions() -> dict[str, Any]:
+    runs = [r for r in _susp_runs() if r["phi"] in (0.1, 0.3) and r["seed"] == 1]
+    table = [{"bodies": "spheres" if a == 1 else f"a_r={a}", "phi": phi,
+              "phi_actual": 0.98 * phi, "eta_rows": 1 + (2.5 + 0.2 * a) * phi,
+              "eta_rows_err": 0.004, "eta_rows_stresslet": 1 + (2.2 + 0.2 * a) * phi,
+              "eta_periodic": 1 + (2 + 0.2 * a) * phi, "eta_periodic_err": 0.004,
+              "eta_bulk": 1 + (1.9 + 0.2 * a) * phi, "eta_bulk_err": 0.005,
+              "near_wall_fraction": 0.2} for a in (1, 2, 4) for phi in (0.1, 0.3)]
+    return {"runs": runs, "points": [], "three_cell": table, "bulk": [], "suite": "quick"}
+
+
 def _susp_consistency() -> dict[str, Any]:
     y = np.linspace(1.5, 20, 12)
     static = {str(a): {"points": [{"phi": p, "k": 1.0 + 0.1 * a, "err": 0.02}
@@ -337,6 +348,7 @@ SAMPLE_DATA: dict[str, Callable[[], dict[str, Any]]] = {
                                                                )).tolist()}
                                           for a in (2, 4) for p in (0.75, 1.0, 2.5, 5.0)]},
     "wall_models": _wall_models,
+    "periodic_plane_suspensions": _periodic_suspensions,
     "rigidity_scheme": lambda: {
         "dt": [0.05, 0.1, 0.2], "aspect_ratios": [2, 4],
         **{str(n): {"exact": {"T": 20.0, "theta": np.linspace(0, math.pi, 20).tolist(),

@@ -113,7 +113,8 @@ def test_claim_cells_from_claim_metrics(synthetic: tuple[str, str, Path]) -> Non
     row = next(ln for ln in md.splitlines() if "`pole-vault`" in ln)
     cells = [c.strip() for c in row.strip("|").split(" | ")]
     assert cells[2] == "reproduced" and cells[3] == "partly reproduced"  # rows | planes
-    assert "mixed" in cells[5]
+    assert cells[4] == "—"  # periodic planes: no claim metric in the synthetic document
+    assert "mixed" in cells[6]
 
 
 def test_paper_figures_say_which_suite(quick: tuple[str, dict]) -> None:

@@ -20,7 +20,7 @@ _CELL = {"rows": "paper rows", "periodic": "periodic planes", "bulk": "Lees–Ed
 def three_cells(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
     """η_r(φ) with error bars in the three cells, and η_r(t) in the periodic cell."""
     tab = case["data"]["three_cell"]
-    fig, axes = panels(1, 2, width=11.0, height=4.2)
+    fig, axes = panels(2, 1, width=11.0, height=4.2)
     ax = axes[0][0]
     for k, (lab, style) in enumerate((("rows", "s--"), ("periodic", "o-"), ("bulk", "^:"))):
         for body in sorted({r["bodies"] for r in tab}, key=lambda b: _BODY.get(b, 9)):
