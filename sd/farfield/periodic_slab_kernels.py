@@ -19,7 +19,7 @@ __all__: list[str] = []
 @numba.njit(cache=True)
 def _bessel(tab: np.ndarray, z: float, out: np.ndarray) -> None:
     """J0, J1, J2 at z ≥ 0 by cubic Hermite interpolation of ``tab``."""
-    h = 0.02
+    h = 0.02  # = periodic_slab._BESSEL_STEP, the table's spacing
     t = z / h
     i = int(t)
     s = t - i
