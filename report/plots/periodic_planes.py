@@ -116,9 +116,12 @@ def convergence_text(case: dict[str, Any]) -> str:
                   "images' effect, against isolated planes).", "",
                   "| L_x | L_z | Ω(0)/γ̇ | Ω(90°)/γ̇ | Ω(0) rel. to isolated |",
                   "|---|---|---|---|---|"]
+        def size(v: Any) -> str:  # an isolated cell's L is ∞ (null in results.json)
+            return "∞" if v is None or not np.isfinite(v) else f"{v:g}"
+
         for r in rows:
             rel = r["omega_0"] / ref["omega_0"] - 1.0
-            lines.append(f"| {r['Lx']:g} | {r['Lz']:g} | {r['omega_0'] * 20:.6f} | "
+            lines.append(f"| {size(r['Lx'])} | {size(r['Lz'])} | {r['omega_0'] * 20:.6f} | "
                          f"{r['omega_90'] * 20:.6f} | {rel:+.2e} |")
     rows = d.get("dt", [])
     if rows:

@@ -156,15 +156,16 @@ def wall_models_text(case: dict[str, Any]) -> str:
                   for r in table]
     claims = case["data"].get("claims")
     if claims:
-        plane = {c["paper"]: c for c in claims["plane"]}
-        lines += ["", "**The paper's claims: row walls and smooth planes.**", "",
-                  "| paper says | rows find | agree? | smooth planes find | agree? |",
-                  "|---|---|---|---|---|"]
-        for c in claims["spheres"]:
-            p = plane.get(c["paper"], {"found": "not defined on infinite planes",
-                                       "agree": "n/a"})
-            lines.append(f"| {c['paper']} | {c['found']} | {c['agree']} | {p['found']} | "
-                         f"{p['agree']} |")
+        cells = [k for k in ("spheres", "plane", "periodic") if k in claims]
+        found = {k: {(c["claim_id"], c["a_r"]): c["found"] for c in claims[k]} for k in cells}
+        keys = sorted({key for k in cells for key in found[k]})
+        head = {"spheres": "rows", "plane": "smooth planes", "periodic": "periodic planes"}
+        lines += ["", "**The paper's claims in each cell.**", "",
+                  "| claim | a_r | " + " | ".join(head[k] for k in cells) + " |",
+                  "|---|---|" + "---|" * len(cells)]
+        for cid, a in keys:
+            lines.append(f"| `{cid}` | {a or 'all'} | "
+                         + " | ".join(found[k].get((cid, a), "—") for k in cells) + " |")
     near = [r for r in table if r["L2l"] < 1.0]
     if near:
         slows = "slows" if all(r["T_plane"] > 1.0 for r in near) else "does not uniformly slow"
