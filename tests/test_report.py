@@ -184,3 +184,21 @@ def test_long_case_tables_keep_failures_and_tightest_checks() -> None:
     names = [m["name"] for m in shown]
     assert len(shown) == MAX_ROWS and left == 20 and "bad" in names
     assert f"m{MAX_ROWS + 19}" in names and "m0" not in names
+
+
+def test_every_section_text_renders_on_the_sample_data(tmp_path: Path) -> None:
+    """A section text that raises is swallowed by the report as "(text … failed …)": run
+    every registered text on its case's sample data so such a failure fails here (the
+    wall_models claims table once read a key its claims never had)."""
+    from report.figures import TEXTS, load_figures
+
+    load_figures()  # imports every plot module, which registers the texts
+    ran = 0
+    for name, fns in TEXTS.items():
+        if name not in samples.SAMPLE_DATA:
+            continue
+        case = samples.sample_case(name)
+        for fn in fns:
+            assert isinstance(fn(case), str), f"{name}: {fn.__name__}"
+            ran += 1
+    assert ran >= 10
