@@ -81,7 +81,7 @@ def recommendation(tab: list[dict[str, Any]] | None = None) -> str:
          "with its slip (γ̇_cell = 0.909·2U/H at L_z = 8) and its wall force diluted by the "
          "pure-fluid layer. *Bulk rheology without walls*: the Lees–Edwards cell. "
          "*Cost*: the periodic planes' far field is dense (Ewald split, `tol`), "
-         "about 2–3× the row cell per solve at 300 spheres on two cores "
+         "about 1.5–2× the row cell per solve at 300 spheres on two cores "
          "(`periodic_plane_speed`).")
     if tab:
         dense = [r for r in tab if r["phi"] >= 0.3]
