@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from sd.boundaries.box import PeriodicBox
+from sd.nearfield import periodic_wrap
 
 if TYPE_CHECKING:
     from sd.bodies.system import System
@@ -74,12 +75,6 @@ def minimum_image(d: np.ndarray, lengths: np.ndarray, shear: float = 0.0) -> np.
     return out
 
 
-def _mod(v: np.ndarray, L: float) -> np.ndarray:
-    """v mod L in [0, L) (np.mod can return L itself for tiny negative v)."""
-    w = np.mod(v, L)
-    return np.where(w >= L, 0.0, w)
-
-
 def wrap(x: np.ndarray, lengths: np.ndarray, shear: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Points ``x`` (..., 2 or 3) moved by lattice vectors into [0, L) (the primary cell).
 
@@ -105,7 +100,7 @@ def wrap(x: np.ndarray, lengths: np.ndarray, shear: float = 0.0) -> tuple[np.nda
     if s != 0.0:
         out[..., 0] -= s * n2
     for k in [0] + list(range(2, out.shape[-1])):
-        out[..., k] = _mod(out[..., k], L[k])
+        out[..., k] = periodic_wrap(out[..., k], L[k])
     return out, n2.astype(np.int64)
 
 
@@ -132,7 +127,7 @@ def pairs_within(
     low = np.flatnonzero(xw[:, 1] < c)
     ghost = xw[low].copy()
     ghost[:, 1] += L[1]
-    ghost[:, 0] = _mod(ghost[:, 0] + s, L[0])
+    ghost[:, 0] = periodic_wrap(ghost[:, 0] + s, L[0])
     pts = np.vstack([xw, ghost])
     owner = np.concatenate([np.arange(x.shape[0]), low])
     box = L.copy()

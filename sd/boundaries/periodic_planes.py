@@ -78,7 +78,7 @@ NAME = "periodic planes"
 def applies(system: System) -> bool:
     """Planes given a ``length``: periodic."""
     w = system.walls
-    return w is not None and w.model == "plane" and getattr(w, "periodic", False)
+    return w is not None and w.model == "plane" and w.periodic
 
 
 def build(system: System) -> PeriodicPlanes:

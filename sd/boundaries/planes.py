@@ -335,7 +335,7 @@ def applies(system: System) -> bool:
     """Whether ``system``'s fields describe this model: planes without a period (a periodic
     cell, ``length`` given, is :mod:`sd.boundaries.periodic_planes`)."""
     w = system.walls
-    return w is not None and w.model == "plane" and not getattr(w, "periodic", False)
+    return w is not None and w.model == "plane" and not w.periodic
 
 
 def build(system: System) -> Planes:

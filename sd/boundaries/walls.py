@@ -288,6 +288,7 @@ class PlaneWall:
     n_per_wall = 0
     cell = None
     speed = 0.0
+    periodic = False  #: unbounded along the wall (as ``Walls.periodic``)
 
     @property
     def planes(self) -> tuple[tuple[float, int], ...]:

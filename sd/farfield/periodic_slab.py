@@ -77,6 +77,7 @@ from sd.farfield.periodic_slab_kernels import (
     _residual_terms,
     _rpb_kernel,
 )
+from sd.nearfield import periodic_wrap
 
 __all__ = ["SlabSplit", "DEFAULT_TOL", "choose_split", "periodic_rpb", "oseen_remainder",
            "periodic_plane_mobility", "periodic_oseen", "blake_oseen"]
@@ -239,8 +240,7 @@ def _rpb_by_copies(x: np.ndarray, H: float, Lx: float, Lz: float, c: np.ndarray
     n = x.shape[0]
     L = {0: float(Lx), 2: float(Lz)}
     for ax, period in L.items():
-        x[:, ax] = np.mod(x[:, ax], period)
-        x[x[:, ax] >= period, ax] = 0.0
+        x[:, ax] = periodic_wrap(x[:, ax], period)
     low = {ax: x[:, ax] < 0.5 * L[ax] for ax in L}
     axes = [ax for ax in L if np.ptp(x[:, ax]) > 0.5 * L[ax]]  # else no pair wraps
     owner = _sphere_of(n, c)
@@ -378,7 +378,7 @@ def blake_oseen(dx: float, dz: float, y: float, y0: float, H: float, free: bool 
     """B (3×3) at in-plane offset (dx, dz), field height y, source y0: the Oseen tensor (if
     ``free``) plus both planes' Blake images of a point force."""
     out = np.zeros((3, 3))
-    _oseen_blake(float(dx), float(dz), float(y), float(y0), float(H), bool(free), out)
+    _oseen_blake(float(dx), float(dz), float(y), float(y0), float(H), bool(free), 1.0, out)
     return out
 
 

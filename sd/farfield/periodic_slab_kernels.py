@@ -17,6 +17,27 @@ from sd.farfield.mobility import _pair_block, _scatter, _self_block
 __all__: list[str] = []
 
 @numba.njit(cache=True)
+def _row(t: int, n: int) -> int:
+    """Row of iteration t of a balanced loop over ``range(2 * ((n + 1) // 2))``: rows t/2
+    and n − 1 − t/2 alternate, so consecutive iterations pair a long row (many j ≥ i)
+    with a short one; −1 for the duplicate middle row of an odd n."""
+    i = t // 2 if t % 2 == 0 else n - 1 - t // 2
+    if t % 2 == 1 and i == t // 2:
+        return -1
+    return i
+
+
+@numba.njit(cache=True)
+def _add_pair(out: np.ndarray, i: int, j: int, blk: np.ndarray) -> None:
+    """out[i, j] += blk and, for j ≠ i, out[j, i] += blkᵀ (3 × 3 blocks; reciprocity)."""
+    for a in range(3):
+        for b in range(3):
+            out[3 * i + a, 3 * j + b] += blk[a, b]
+            if j != i:
+                out[3 * j + b, 3 * i + a] += blk[a, b]
+
+
+@numba.njit(cache=True)
 def _bessel(tab: np.ndarray, z: float, out: np.ndarray) -> None:
     """J0, J1, J2 at z ≥ 0 by cubic Hermite interpolation of ``tab``."""
     h = 0.02  # = periodic_slab._BESSEL_STEP, the table's spacing
@@ -86,13 +107,14 @@ def _pair_exps(k: float, ex: np.ndarray, i: int, j: int, yi: float, yj: float, H
 
 @numba.njit(cache=True)
 def _oseen_blake(r0: float, r2: float, y: float, y0: float, H: float, free: bool,
-                 out: np.ndarray) -> None:
-    """out += B (3×3): Oseen tensor (if ``free``) + Blake's point-force images of both planes.
+                 sign: float, out: np.ndarray) -> None:
+    """out += sign × B (3×3): Oseen tensor (if ``free``) + Blake's point-force images of both
+    planes.
 
     Field at (r0, y, r2) relative to a source at (0, y0, 0) in the plane; Blake (1971):
     8π G_ij = J_ij(r) − J_ij(R) + 2h P_jj ∂_{R_j}[h R_i/R³ − J_iy(R)], R = x − P x₀.
     """
-    c = 1.0 / (8.0 * math.pi)
+    c = sign / (8.0 * math.pi)
     r = np.empty(3)
     R = np.empty(3)
     # free Stokeslet
@@ -180,9 +202,9 @@ def _real_sum(x: np.ndarray, H: float, Lx: float, Lz: float, rho_c: float, kq: n
     ex = np.empty((nq, 2, n))
     for q in range(nq):
         _exps(kq[q], x[:, 1], H, ex[q])
-    for t in numba.prange(2 * ((n + 1) // 2)):  # rows t and n−1−t alternate: balanced
-        i = t // 2 if t % 2 == 0 else n - 1 - t // 2
-        if t % 2 == 1 and i == t // 2:
+    for t in numba.prange(2 * ((n + 1) // 2)):
+        i = _row(t, n)
+        if i < 0:
             continue
         gq = np.empty((nq, 5))
         g = np.empty(5)
@@ -216,24 +238,14 @@ def _real_sum(x: np.ndarray, H: float, Lx: float, Lz: float, rho_c: float, kq: n
                     if nearest:
                         in_w = True
                     else:
-                        _oseen_blake(r0, r2, x[i, 1], x[j, 1], H, True, blk)
+                        _oseen_blake(r0, r2, x[i, 1], x[j, 1], H, True, 1.0, blk)
                     if rho > 0.0:
                         _hankel_add(gq, kq, rho, r0 / rho, r2 / rho, tab, -1.0, blk)
                     else:
                         _hankel_add(gq, kq, 0.0, 1.0, 0.0, tab, -1.0, blk)
             if not in_w:  # n₀ outside W: B − B^χ is below tol there, but −B(n₀) remains
-                for a in range(3):
-                    for b in range(3):
-                        blk[a, b] = -blk[a, b]
-                _oseen_blake(r0m, r2m, x[i, 1], x[j, 1], H, True, blk)
-                for a in range(3):
-                    for b in range(3):
-                        blk[a, b] = -blk[a, b]
-            for a in range(3):
-                for b in range(3):
-                    out[3 * i + a, 3 * j + b] += blk[a, b]
-                    if j != i:
-                        out[3 * j + b, 3 * i + a] += blk[a, b]
+                _oseen_blake(r0m, r2m, x[i, 1], x[j, 1], H, True, -1.0, blk)
+            _add_pair(out, i, j, blk)
     return out
 
 
@@ -292,11 +304,12 @@ def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarr
             th = kx[m] * x[i, 0] + kz[m] * x[i, 2]
             ph[m, 0, i] = math.cos(th)
             ph[m, 1, i] = math.sin(th)
-    for t in numba.prange(2 * ((n + 1) // 2)):  # rows t and n−1−t alternate: balanced
-        i = t // 2 if t % 2 == 0 else n - 1 - t // 2
-        if t % 2 == 1 and i == t // 2:
+    for t in numba.prange(2 * ((n + 1) // 2)):
+        i = _row(t, n)
+        if i < 0:
             continue
         g = np.empty(5)
+        blk = np.empty((3, 3))
         Dm = np.empty((5, nt, 4))
         base = i * n - (i * (i - 1)) // 2
         for j in range(i, n):
@@ -355,12 +368,10 @@ def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarr
             g1 = lo * (H - hi) / (H * A)
             xx += g1
             zz += g1
-            blk = np.array([[xx, xy, xz], [yx, yy, yz], [xz, zy, zz]])
-            for a in range(3):
-                for b in range(3):
-                    out[3 * i + a, 3 * j + b] += blk[a, b]
-                    if j != i:
-                        out[3 * j + b, 3 * i + a] += blk[a, b]
+            blk[0, 0], blk[0, 1], blk[0, 2] = xx, xy, xz
+            blk[1, 0], blk[1, 1], blk[1, 2] = yx, yy, yz
+            blk[2, 0], blk[2, 1], blk[2, 2] = xz, zy, zz
+            _add_pair(out, i, j, blk)
     return out
 
 

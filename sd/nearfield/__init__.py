@@ -11,8 +11,9 @@ DEFAULT_FLOOR = 1e-6
 
 
 def periodic_wrap(x, L):  # noqa: ANN001, ANN201 - numpy arrays; kept import-light
-    """Coordinates ``x`` (n, d) wrapped into [0, L) per axis for a periodic KD-tree
-    (``np.mod`` of a tiny negative coordinate rounds up to L itself, which the tree refuses)."""
+    """Coordinates ``x`` wrapped into [0, L) (per axis when ``L`` is a vector), e.g. for a
+    periodic KD-tree: ``np.mod`` of a tiny negative coordinate rounds up to L itself, which
+    the tree refuses."""
     import numpy as np
 
     xw = np.mod(x, L)
