@@ -14,7 +14,8 @@ plane model's (:mod:`sd.boundaries.planes`):
 
 The far field is :func:`sd.farfield.periodic_slab.periodic_plane_mobility`: RPB at the
 nearest image plus the exact periodic two-wall point-force remainder (Ewald split, error
-``tol``).  Normal force and torque: a periodic cell leaves the mean pressure free, so the
+``tol``; for a monolayer of ≥ 100 spheres tabulated once per cell, :mod:`sd.farfield.periodic_table`,
+``method``).  Normal force and torque: a periodic cell leaves the mean pressure free, so the
 normal force on one wall is not defined; the sum over both walls per cell is exactly
 −Σ F_y of the bodies (a uniform auxiliary flow), zero for force-free bodies, and is what a
 periodic cell can report.  The per-wall normal force and the wall torque are NaN, as for
@@ -44,6 +45,9 @@ class PeriodicPlanes(Planes):
 
     tol: float = DEFAULT_TOL
     split: SlabSplit | None = field(default=None)
+    #: How Q is computed (:func:`sd.farfield.periodic_slab.remainder`): "auto", "ewald",
+    #: "table".
+    method: str = "auto"
     name = "periodic planes"
 
     @property
@@ -64,7 +68,7 @@ class PeriodicPlanes(Planes):
         """RPB at the nearest image + the periodic two-wall remainder."""
         w = self.walls
         return periodic_plane_mobility(x, w.gap, w.length, w.depth, components,
-                                       self.the_split())
+                                       self.the_split(), self.method)
 
     def pair_rules(self, t: float) -> dict:
         """Periodic in x and z; each pair once at its nearest image."""

@@ -79,7 +79,8 @@ from sd.farfield.periodic_slab_kernels import (
 )
 from sd.nearfield import periodic_wrap
 
-__all__ = ["SlabSplit", "DEFAULT_TOL", "choose_split", "periodic_rpb", "oseen_remainder",
+__all__ = ["SlabSplit", "DEFAULT_TOL", "METHODS", "TABLE_MIN_SPHERES", "choose_split",
+           "periodic_rpb", "oseen_remainder", "remainder", "table_step",
            "periodic_plane_mobility", "periodic_oseen", "blake_oseen"]
 
 #: Default error control: relative size of the neglected Fourier and real-space tails.
@@ -382,10 +383,55 @@ def blake_oseen(dx: float, dz: float, y: float, y0: float, H: float, free: bool 
     return out
 
 
+#: ``method="auto"`` tabulates Q (:mod:`sd.farfield.periodic_table`) for monolayers of at
+#: least this many spheres: the table costs about one Ewald pair sum of 300 spheres to build
+#: (once per cell and process), after which a solve of 100 spheres saves ~0.1 s.
+TABLE_MIN_SPHERES = 100
+#: Largest table ``method="auto"`` builds (bytes); a bigger one falls back to the pair sums.
+TABLE_MAX_BYTES = 256 * 2**20
+METHODS = ("auto", "ewald", "table")
+
+
+def table_step(H: float, Lx: float, Lz: float) -> float:
+    """Grid step of the table of a cell: the default 0.5, finer where the nearest
+    singularity (the z-images at L_z, the x-images at L_x/2) is closer than 8."""
+    from sd.farfield.periodic_table import DEFAULT_STEP
+
+    return min(DEFAULT_STEP, min(Lz, 0.5 * Lx) / 16.0)
+
+
+def _table_bytes(H: float, Lx: float, step: float) -> float:
+    return 8.0 * 5 * (0.5 * Lx / step + 10) * (H / step + 2) ** 2
+
+
+def remainder(x: np.ndarray, split: SlabSplit, method: str = "auto") -> np.ndarray:
+    """Q by ``method``: "ewald" (:func:`oseen_remainder`), "table" (a monolayer only:
+    :func:`sd.farfield.periodic_table.table_remainder`) or "auto" (the table for a monolayer
+    of ≥ :data:`TABLE_MIN_SPHERES` spheres whose table fits :data:`TABLE_MAX_BYTES`)."""
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    n = x.shape[0]
+    mono = n > 0 and np.ptp(x[:, 2]) == 0.0
+    step = table_step(split.H, split.Lx, split.Lz)
+    if method == "auto":
+        method = ("table" if mono and n >= TABLE_MIN_SPHERES
+                  and _table_bytes(split.H, split.Lx, step) <= TABLE_MAX_BYTES else "ewald")
+    if method == "ewald":
+        return oseen_remainder(x, split)
+    if not mono:
+        raise ValueError("method='table' needs a monolayer (every sphere at one z); "
+                         "use method='ewald' or 'auto'")
+    from sd.farfield.periodic_table import monolayer_table, table_remainder
+
+    return table_remainder(x, monolayer_table(split, step))
+
+
 def periodic_plane_mobility(x: np.ndarray, H: float, Lx: float, Lz: float,
                             components: np.ndarray | None = None,
-                            split: SlabSplit | None = None) -> np.ndarray:
-    """The far field of the periodic plane cell: M_RPB (nearest images) + Q on the U–F rows."""
+                            split: SlabSplit | None = None, method: str = "auto"
+                            ) -> np.ndarray:
+    """The far field of the periodic plane cell: M_RPB (nearest images) + Q on the U–F rows
+    (Q by ``method``: :func:`remainder`)."""
     x = _check(x, H)
     n = x.shape[0]
     c = np.arange(11 * n) if components is None else np.asarray(components, dtype=np.int64)
@@ -393,7 +439,7 @@ def periodic_plane_mobility(x: np.ndarray, H: float, Lx: float, Lz: float,
         return np.zeros((c.size, c.size))
     M = periodic_rpb(x, H, Lx, Lz, c)
     sp = choose_split(H, Lx, Lz) if split is None else split
-    Q = oseen_remainder(x, sp)
+    Q = remainder(x, sp, method)
     where = position_map(11 * n, c)
     rows = where[: 3 * n]
     keep = np.flatnonzero(rows >= 0)

@@ -269,25 +269,16 @@ def _residual_terms(q: float, Cc: np.ndarray, a_exp: np.ndarray, dq: np.ndarray,
                 out[c, t, m] = f * acc
 
 
-@numba.njit(cache=True, parallel=True)
-def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarray,
-                 chi: np.ndarray, wm: np.ndarray, rc_index: np.ndarray, D: np.ndarray,
-                 bc: np.ndarray, gr_index: np.ndarray, gr: np.ndarray, Cc: np.ndarray,
-                 a_exp: np.ndarray, dq: np.ndarray) -> np.ndarray:
-    """(1/A) Σ_{k≠0} [B̂χ + r̂] e^{ik·r} + the k = 0 mean flow (3n × 3n); ``wm`` the
-    modes' weights (2: a folded ±k_z pair of a monolayer, ``chi`` already weighted; its
-    odd components are left out).  The residual r̂:
-    closed-form terms (``rc_index``, ``D``, ``bc``: :func:`_residual_plan`) or precomputed
-    k r̂ (``gr_index``, ``gr`` (modes, pairs i ≤ j row-major, 5))."""
+@numba.njit(cache=True)
+def _mode_prep(x: np.ndarray, H: float, kx: np.ndarray, kz: np.ndarray, rc_index: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per-sphere factors of the Fourier modes: ep (e^{q y_i/H} of the closed-form residual
+    rows), ex (:func:`_exps` per mode), ph (cos, sin of k·x_i per mode)."""
     n = x.shape[0]
-    out = np.zeros((3 * n, 3 * n))
     nm = kx.shape[0]
-    nt = bc.shape[0]
-    on_the_fly = D.shape[0] == 0
     nrc = 0
     for m in range(nm):
         nrc = max(nrc, rc_index[m] + 1)
-    # e^{q y_i/H} of the closed-form residual modes (one row per distinct |k|)
     ep = np.empty((nrc, n))
     for m in range(nm):
         r = rc_index[m]
@@ -304,6 +295,60 @@ def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarr
             th = kx[m] * x[i, 0] + kz[m] * x[i, 2]
             ph[m, 0, i] = math.cos(th)
             ph[m, 1, i] = math.sin(th)
+    return ep, ex, ph
+
+
+@numba.njit(cache=True)
+def _mode_g(m: int, k: float, i: int, j: int, p: int, x: np.ndarray, H: float,
+            ex: np.ndarray, ep: np.ndarray, chi: np.ndarray, wm: np.ndarray,
+            rc_index: np.ndarray, D: np.ndarray, bc: np.ndarray, gr_index: np.ndarray,
+            gr: np.ndarray, Cc: np.ndarray, a_exp: np.ndarray, dq: np.ndarray,
+            Dm: np.ndarray, g: np.ndarray) -> None:
+    """g = k(B̂χ + r̂) of mode m for the pair (i, j) (pair index p, i ≤ j row-major) in the
+    frame of k (LL, TT, yy, X_Ly, X_yL): the filtered Blake transform plus the residual,
+    by its closed-form terms (``rc_index``, ``D``, ``bc``) or the precomputed k r̂
+    (``gr_index``, ``gr``); ``chi`` already carries the mode weight ``wm``."""
+    e, el, eu = _pair_exps(k, ex[m], i, j, x[i, 1], x[j, 1], H)
+    _frame(k, x[i, 1], x[j, 1], H, e, el, eu, g)
+    for c in range(5):
+        g[c] *= chi[m]
+    gi = gr_index[m]
+    if gi >= 0:
+        for c in range(5):
+            g[c] += wm[m] * gr[gi, p, c]
+    r = rc_index[m]
+    if r >= 0:
+        if D.shape[0] == 0:
+            _residual_terms(k * H, Cc, a_exp, dq, Dm)
+        else:
+            Dm[:, :, :] = D[r]
+        u = x[i, 1] / H
+        s = x[j, 1] / H
+        us = u * s
+        for tt in range(bc.shape[0]):
+            eb = ep[r, i] if bc[tt, 0] > 0 else 1.0 / ep[r, i]
+            ec = ep[r, j] if bc[tt, 1] > 0 else 1.0 / ep[r, j]
+            ee = eb * ec
+            for c in range(5):
+                d = Dm[c, tt]
+                g[c] += wm[m] * ee * (d[0] + d[1] * u + d[2] * s + d[3] * us)
+
+
+@numba.njit(cache=True, parallel=True)
+def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarray,
+                 chi: np.ndarray, wm: np.ndarray, rc_index: np.ndarray, D: np.ndarray,
+                 bc: np.ndarray, gr_index: np.ndarray, gr: np.ndarray, Cc: np.ndarray,
+                 a_exp: np.ndarray, dq: np.ndarray) -> np.ndarray:
+    """(1/A) Σ_{k≠0} [B̂χ + r̂] e^{ik·r} + the k = 0 mean flow (3n × 3n); ``wm`` the
+    modes' weights (2: a folded ±k_z pair of a monolayer, ``chi`` already weighted; its
+    odd components are left out).  The residual r̂:
+    closed-form terms (``rc_index``, ``D``, ``bc``: :func:`_residual_plan`) or precomputed
+    k r̂ (``gr_index``, ``gr`` (modes, pairs i ≤ j row-major, 5))."""
+    n = x.shape[0]
+    out = np.zeros((3 * n, 3 * n))
+    nm = kx.shape[0]
+    nt = bc.shape[0]
+    ep, ex, ph = _mode_prep(x, H, kx, kz, rc_index)
     for t in numba.prange(2 * ((n + 1) // 2)):
         i = _row(t, n)
         if i < 0:
@@ -324,30 +369,8 @@ def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarr
             yz = 0.0
             for m in range(nm):
                 k = math.sqrt(kx[m] ** 2 + kz[m] ** 2)
-                e, el, eu = _pair_exps(k, ex[m], i, j, x[i, 1], x[j, 1], H)
-                _frame(k, x[i, 1], x[j, 1], H, e, el, eu, g)
-                for c in range(5):
-                    g[c] *= chi[m]
-                gi = gr_index[m]
-                if gi >= 0:
-                    for c in range(5):
-                        g[c] += wm[m] * gr[gi, p, c]
-                r = rc_index[m]
-                if r >= 0:
-                    if on_the_fly:
-                        _residual_terms(k * H, Cc, a_exp, dq, Dm)
-                    else:
-                        Dm[:, :, :] = D[r]
-                    u = x[i, 1] / H
-                    s = x[j, 1] / H
-                    us = u * s
-                    for tt in range(nt):
-                        eb = ep[r, i] if bc[tt, 0] > 0 else 1.0 / ep[r, i]
-                        ec = ep[r, j] if bc[tt, 1] > 0 else 1.0 / ep[r, j]
-                        ee = eb * ec
-                        for c in range(5):
-                            d = Dm[c, tt]
-                            g[c] += wm[m] * ee * (d[0] + d[1] * u + d[2] * s + d[3] * us)
+                _mode_g(m, k, i, j, p, x, H, ex, ep, chi, wm, rc_index, D, bc, gr_index, gr,
+                        Cc, a_exp, dq, Dm, g)
                 # cos, sin of k·(x_i − x_j)
                 cs = (ph[m, 0, i] * ph[m, 0, j] + ph[m, 1, i] * ph[m, 1, j]) * 2.0 / (A * k)
                 sn = (ph[m, 1, i] * ph[m, 0, j] - ph[m, 0, i] * ph[m, 1, j]) * 2.0 / (A * k)
@@ -372,6 +395,34 @@ def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarr
             blk[1, 0], blk[1, 1], blk[1, 2] = yx, yy, yz
             blk[2, 0], blk[2, 1], blk[2, 2] = xz, zy, zz
             _add_pair(out, i, j, blk)
+    return out
+
+
+@numba.njit(cache=True, parallel=True)
+def _fourier_modes(x: np.ndarray, H: float, kx: np.ndarray, kz: np.ndarray,
+                   chi: np.ndarray, wm: np.ndarray, rc_index: np.ndarray, D: np.ndarray,
+                   bc: np.ndarray, gr_index: np.ndarray, gr: np.ndarray, Cc: np.ndarray,
+                   a_exp: np.ndarray, dq: np.ndarray) -> np.ndarray:
+    """g = k(B̂χ + r̂) (:func:`_mode_g`) of every mode and pair i ≤ j (row-major):
+    array (modes, 5, pairs), for the per-cell table (:mod:`sd.farfield.periodic_table`)."""
+    n = x.shape[0]
+    nm = kx.shape[0]
+    nt = bc.shape[0]
+    npair = n * (n + 1) // 2
+    out = np.empty((nm, 5, npair))
+    ep, ex, _ = _mode_prep(x, H, kx, kz, rc_index)
+    for m in numba.prange(nm):
+        g = np.empty(5)
+        Dm = np.empty((5, nt, 4))
+        k = math.sqrt(kx[m] ** 2 + kz[m] ** 2)
+        p = 0
+        for i in range(n):
+            for j in range(i, n):
+                _mode_g(m, k, i, j, p, x, H, ex, ep, chi, wm, rc_index, D, bc, gr_index, gr,
+                        Cc, a_exp, dq, Dm, g)
+                for c in range(5):
+                    out[m, c, p] = g[c]
+                p += 1
     return out
 
 

@@ -1,0 +1,315 @@
+r"""The periodic remainder Q of a monolayer, tabulated once per cell (a fast path of
+:func:`sd.farfield.periodic_slab.oseen_remainder`).
+
+In a monolayer every sphere has the same z, so every pair's separation is (Δx, y_i − y_j, 0)
+up to the period, and Q (module docstring of :mod:`sd.farfield.periodic_slab`)
+
+    Q_ij = T(Δx_ij; y_i, y_j),   T(Δx; y, y₀) = Σ_n G_slab(Δx e_x + n) − B(Δx e_x)
+
+(n₀ = 0, Δx the nearest-image separation, |Δx| ≤ L_x/2) is a function of three variables with
+five non-zero components (xx, xy, yx, yy, zz: the reflection z → −z of the monolayer makes
+xz, zx, yz, zy vanish).  T is smooth on [0, L_x/2] × [0, H]²: B(Δx) holds the only singular
+part (the free Stokeslet and the planes' images of the pair itself); what is left are the
+other images (at distance ≥ min(L_z, L_x/2)) and the two-wall residual of the nearest one
+(singular only at the images of the second reflections, ≥ H away).
+
+The table holds T on a uniform grid Δx_a = (a − p) h, y_b = b h_y (p nodes of margin below
+Δx = 0 and above L_x/2), and a pair is evaluated by tensor-product Lagrange interpolation of
+degree p on the p + 1 nearest nodes in each variable; the error is O((h/δ)^{p+1}), δ the
+distance of the nearest singularity (the z-images: δ ≈ L_z).  The other signs of Δx follow
+from the reflection x → −x, T(−Δx) = S T(Δx) S with S = diag(−1, 1, 1) (xy and yx odd), and
+the lower triangle y_b > y_c from reciprocity, T(Δx; y_c, y_b) = S T(Δx; y_b, y_c)ᵀ S.
+
+The grid values are the same Ewald split as the pair sums (:mod:`sd.farfield.periodic_slab`),
+but separable on the grid: the Fourier sum is Σ_m g_m(y_b, y_c) cos/sin(k_x,m Δx_a), one
+matrix product over the modes, and the filtered Blake field B^χ of each real-space image is
+the Hankel sum Σ_q J_ν(k_q ρ) g(k_q; y_b, y_c), one matrix product over the nodes.  Its
+accuracy against the pair sums is measured by the ``periodic_plane_cell`` benchmark (check)
+and its step/degree table by ``periodic_plane_convergence``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numba
+import numpy as np
+
+from sd.farfield.periodic_slab import SlabSplit, _hankel_rule, _modes, _residual_plan
+from sd.farfield.periodic_slab_kernels import (
+    _add_pair,
+    _blake_frame,
+    _fourier_modes,
+    _oseen_blake,
+    _row,
+)
+
+__all__ = ["MonolayerTable", "DEFAULT_STEP", "DEFAULT_DEGREE", "monolayer_table",
+           "table_remainder"]
+
+#: Grid step (Δx and y) of the table, in sphere radii.
+DEFAULT_STEP = 0.5
+#: Degree of the Lagrange interpolation in each variable (degree + 1 nodes).
+DEFAULT_DEGREE = 7
+
+_COMPONENTS = ("xx", "xy", "yx", "yy", "zz")
+
+
+@dataclass(frozen=True)
+class MonolayerTable:
+    """T(Δx; y, y₀) on the grid (module docstring): ``values`` (n_x, n_y, n_y, 5) with
+    components xx, xy, yx, yy, zz; Δx_a = x0 + a·hx, y_b = b·hy."""
+
+    split: SlabSplit
+    hx: float
+    hy: float
+    x0: float
+    degree: int
+    values: np.ndarray
+
+    @property
+    def nbytes(self) -> int:
+        """Memory held by the table."""
+        return int(self.values.nbytes)
+
+
+@lru_cache(maxsize=4)
+def monolayer_table(split: SlabSplit, step: float = DEFAULT_STEP,
+                    degree: int = DEFAULT_DEGREE) -> MonolayerTable:
+    """The table of ``split``'s cell (cached: a cell's table is built once per process)."""
+    if not step > 0.0:
+        raise ValueError(f"table step must be > 0, got {step}")
+    if degree < 1:
+        raise ValueError(f"table degree must be ≥ 1, got {degree}")
+    H, Lx = split.H, split.Lx
+    ny = max(int(math.ceil(H / step)), degree) + 1
+    hy = H / (ny - 1)
+    nx_half = max(int(math.ceil(0.5 * Lx / step)), 1)
+    hx = 0.5 * Lx / nx_half
+    margin = (degree + 1) // 2
+    dx = (np.arange(-margin, nx_half + margin + 1)) * hx
+    y = np.arange(ny) * hy
+    upper = _fourier_part(dx, y, split) + _real_part(dx, y, split)  # (n_x, pairs, 5)
+    values = np.empty((dx.size, ny, ny, 5))
+    ib, ic = np.triu_indices(ny)
+    values[:, ib, ic, :] = upper
+    # reciprocity: T(Δx; y_c, y_b) = S T(Δx; y_b, y_c)ᵀ S
+    values[:, ic, ib, 0] = upper[:, :, 0]
+    values[:, ic, ib, 1] = -upper[:, :, 2]
+    values[:, ic, ib, 2] = -upper[:, :, 1]
+    values[:, ic, ib, 3] = upper[:, :, 3]
+    values[:, ic, ib, 4] = upper[:, :, 4]
+    return MonolayerTable(split, hx, hy, float(dx[0]), int(degree), values)
+
+
+def _fourier_part(dx: np.ndarray, y: np.ndarray, split: SlabSplit) -> np.ndarray:
+    """(1/A) Σ_k [B̂χ + r̂] e^{ik_x Δx} + the k = 0 mean flow on the grid (n_x, pairs, 5),
+    the modes ±k_z folded (Δz = 0)."""
+    from scipy.special import erfc
+
+    H, A = split.H, split.Lx * split.Lz
+    kx, kz = _modes(split.Lx, split.Lz, split.k_max)
+    keep = (kz >= 0.0) | (kx == 0.0)
+    kx, kz = kx[keep], kz[keep]
+    wm = np.where((kx > 0.0) & (kz > 0.0), 2.0, 1.0)
+    k = np.hypot(kx, kz)
+    chi = 0.5 * erfc((k - split.k_m) / split.w) * wm
+    pts = np.column_stack([np.zeros_like(y), y, np.zeros_like(y)])
+    g = _fourier_modes(pts, H, kx, kz, chi, wm, *_residual_plan(pts, split, k))
+    ck, sk = kx / k, kz / k
+    cs = np.cos(np.outer(dx, kx)) * (2.0 / (A * k))  # (n_x, modes)
+    sn = np.sin(np.outer(dx, kx)) * (2.0 / (A * k))
+    out = np.empty((dx.size, g.shape[2], 5))
+    out[:, :, 0] = cs @ ((ck * ck)[:, None] * g[:, 0] + (sk * sk)[:, None] * g[:, 1])
+    out[:, :, 1] = -(sn * ck) @ g[:, 3]
+    out[:, :, 2] = -(sn * ck) @ g[:, 4]
+    out[:, :, 3] = cs @ g[:, 2]
+    out[:, :, 4] = cs @ ((sk * sk)[:, None] * g[:, 0] + (ck * ck)[:, None] * g[:, 1])
+    ib, ic = np.triu_indices(y.size)
+    lo, hi = np.minimum(y[ib], y[ic]), np.maximum(y[ib], y[ic])
+    mean = lo * (H - hi) / (H * A)  # k = 0
+    out[:, :, 0] += mean
+    out[:, :, 4] += mean
+    return out
+
+
+def _images(dx: np.ndarray, split: SlabSplit) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The real-space images within ρ_c of each grid Δx: (node index, r_x, r_z), the image
+    n = 0 included."""
+    mx = int(math.ceil(split.rho_c / split.Lx)) + 1
+    mz = int(math.ceil(split.rho_c / split.Lz)) + 1
+    p, lz = np.meshgrid(np.arange(-mx, mx + 1), np.arange(-mz, mz + 1), indexing="ij")
+    rx = dx[:, None] + (p.ravel() * split.Lx)[None, :]
+    rz = np.broadcast_to((lz.ravel() * split.Lz)[None, :], rx.shape)
+    inside = np.hypot(rx, rz) < split.rho_c
+    a = np.broadcast_to(np.arange(dx.size)[:, None], rx.shape)
+    return a[inside], rx[inside], rz[inside]
+
+
+def _real_part(dx: np.ndarray, y: np.ndarray, split: SlabSplit) -> np.ndarray:
+    """Σ_{n∈W}(B − B^χ)(Δx + n) − B(Δx) on the grid (n_x, pairs, 5)."""
+    from scipy.special import erfc, jv
+
+    H = split.H
+    kq, wq = _hankel_rule(split.k_filter, split.rho_c)
+    chi = 0.5 * erfc((kq - split.k_m) / split.w)
+    gq = _hankel_nodes(y, H, kq, wq * chi)  # (nodes, 5, pairs)
+    npair = gq.shape[2]
+    out = _images_b(dx, y, H, split.Lx, split.Lz, split.rho_c)
+    a_idx, rx, rz = _images(dx, split)
+    # −B^χ of every image in W: Hankel sums, one matrix product per Bessel order
+    ga = (gq[:, 0] + gq[:, 1]).reshape(kq.size, npair)
+    gd = (gq[:, 0] - gq[:, 1]).reshape(kq.size, npair)
+    f = 1.0 / (2.0 * math.pi)
+    chunk = max(1, int(2.0e7 // max(npair, 1)))
+    for s in range(0, a_idx.size, chunk):
+        sl = slice(s, s + chunk)
+        rho = np.hypot(rx[sl], rz[sl])
+        z = np.outer(rho, kq)
+        j0, j1, j2 = jv(0, z), jv(1, z), jv(2, z)
+        a0 = j0 @ ga
+        d2 = j2 @ gd
+        rr = 0.5 * (a0 - d2) * f
+        pp = 0.5 * (a0 + d2) * f
+        yy = (j0 @ gq[:, 2]) * f
+        ry = -(j1 @ gq[:, 3]) * f
+        yr = -(j1 @ gq[:, 4]) * f
+        with np.errstate(invalid="ignore", divide="ignore"):
+            cx = np.where(rho > 0.0, rx[sl] / rho, 1.0)[:, None]
+            cz = np.where(rho > 0.0, rz[sl] / rho, 0.0)[:, None]
+        blk = np.empty((rho.size, npair, 5))
+        blk[:, :, 0] = rr * cx * cx + pp * cz * cz
+        blk[:, :, 1] = ry * cx
+        blk[:, :, 2] = yr * cx
+        blk[:, :, 3] = yy
+        blk[:, :, 4] = rr * cz * cz + pp * cx * cx
+        np.subtract.at(out, a_idx[sl], blk)
+    return out
+
+
+@numba.njit(cache=True, parallel=True)
+def _hankel_nodes(y: np.ndarray, H: float, kq: np.ndarray, wchi: np.ndarray) -> np.ndarray:
+    """k B̂ χ w on the Hankel nodes for every pair b ≤ c of grid heights: (nodes, 5, pairs)."""
+    n = y.shape[0]
+    npair = n * (n + 1) // 2
+    out = np.empty((kq.shape[0], 5, npair))
+    for q in numba.prange(kq.shape[0]):
+        g = np.empty(5)
+        p = 0
+        for b in range(n):
+            for c in range(b, n):
+                _blake_frame(kq[q], y[b], y[c], H, g)
+                for m in range(5):
+                    out[q, m, p] = g[m] * wchi[q]
+                p += 1
+    return out
+
+
+@numba.njit(cache=True, parallel=True)
+def _images_b(dx: np.ndarray, y: np.ndarray, H: float, Lx: float, Lz: float, rho_c: float
+              ) -> np.ndarray:
+    """Σ_{n≠0, n∈W} B(Δx + n), and −B(Δx) where n = 0 lies outside W (n_x, pairs, 5)."""
+    n = y.shape[0]
+    npair = n * (n + 1) // 2
+    out = np.zeros((dx.shape[0], npair, 5))
+    mx = int(math.ceil(rho_c / Lx)) + 1
+    mz = int(math.ceil(rho_c / Lz)) + 1
+    for a in numba.prange(dx.shape[0]):
+        blk = np.zeros((3, 3))
+        p = 0
+        for b in range(n):
+            for c in range(b, n):
+                for u in range(3):
+                    for v in range(3):
+                        blk[u, v] = 0.0
+                for i in range(-mx, mx + 1):
+                    for l in range(-mz, mz + 1):
+                        r0 = dx[a] + i * Lx
+                        r2 = l * Lz
+                        inside = math.sqrt(r0 * r0 + r2 * r2) < rho_c
+                        if i == 0 and l == 0:
+                            if not inside:
+                                _oseen_blake(r0, r2, y[b], y[c], H, True, -1.0, blk)
+                        elif inside:
+                            _oseen_blake(r0, r2, y[b], y[c], H, True, 1.0, blk)
+                out[a, p, 0] = blk[0, 0]
+                out[a, p, 1] = blk[0, 1]
+                out[a, p, 2] = blk[1, 0]
+                out[a, p, 3] = blk[1, 1]
+                out[a, p, 4] = blk[2, 2]
+                p += 1
+    return out
+
+
+@numba.njit(cache=True)
+def _stencil(t: float, n: int, p: int, w: np.ndarray) -> int:
+    """First node s and the Lagrange weights w[0..p] of the p + 1 nodes s … s + p around
+    the grid coordinate t (the stencil centred on t, shifted inside [0, n − 1])."""
+    s = int(math.floor(t)) - (p - 1) // 2
+    s = min(max(s, 0), n - 1 - p)
+    for k in range(p + 1):
+        num = 1.0
+        den = 1.0
+        for m in range(p + 1):
+            if m != k:
+                num *= t - (s + m)
+                den *= k - m
+        w[k] = num / den
+    return s
+
+
+@numba.njit(cache=True, parallel=True)
+def _table_eval(x: np.ndarray, Lx: float, values: np.ndarray, x0: float, hx: float,
+                hy: float, p: int) -> np.ndarray:
+    """Q (3n × 3n) of a monolayer from the table (module docstring)."""
+    n = x.shape[0]
+    nx, ny = values.shape[0], values.shape[1]
+    out = np.zeros((3 * n, 3 * n))
+    for t in numba.prange(2 * ((n + 1) // 2)):
+        i = _row(t, n)
+        if i < 0:
+            continue
+        wi = np.empty(p + 1)
+        wj = np.empty(p + 1)
+        wx = np.empty(p + 1)
+        acc = np.empty(5)
+        blk = np.zeros((3, 3))
+        si = _stencil(x[i, 1] / hy, ny, p, wi)
+        for j in range(i, n):
+            d = x[i, 0] - x[j, 0]
+            d -= Lx * round(d / Lx)
+            sg = 1.0 if d >= 0.0 else -1.0
+            sx = _stencil((abs(d) - x0) / hx, nx, p, wx)
+            sj = _stencil(x[j, 1] / hy, ny, p, wj)
+            for c in range(5):
+                acc[c] = 0.0
+            for a in range(p + 1):
+                for b in range(p + 1):
+                    wab = wx[a] * wi[b]
+                    row = values[sx + a, si + b]
+                    for e in range(p + 1):
+                        w = wab * wj[e]
+                        v = row[sj + e]
+                        for c in range(5):
+                            acc[c] += w * v[c]
+            blk[0, 0] = acc[0]
+            blk[0, 1] = sg * acc[1]
+            blk[1, 0] = sg * acc[2]
+            blk[1, 1] = acc[3]
+            blk[2, 2] = acc[4]
+            _add_pair(out, i, j, blk)
+    return out
+
+
+def table_remainder(x: np.ndarray, table: MonolayerTable) -> np.ndarray:
+    """Q (3n × 3n, U–F rows) of the monolayer at ``x`` (one z) from ``table``."""
+    x = np.ascontiguousarray(x, dtype=float)
+    if x.shape[0] and np.ptp(x[:, 2]) != 0.0:
+        raise ValueError("the table holds monolayers only (every sphere at one z)")
+    sp = table.split
+    if np.any(x[:, 1] <= 0.0) or np.any(x[:, 1] >= sp.H):
+        raise ValueError("every centre must lie strictly between the planes 0 < y < H")
+    return _table_eval(x, sp.Lx, table.values, table.x0, table.hx, table.hy, table.degree)
+
