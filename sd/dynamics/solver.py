@@ -108,8 +108,15 @@ def _schur_route(
     Mkk, Mek, Mee = M[:nk, :nk], M[nk:, :nk], M[nk:, nk:]
     with blas_threads(na):
         cf_e = sla.cho_factor(Mee, lower=False, check_finite=False)
-        Z = sla.cho_solve(cf_e, Mek, check_finite=False)
-        Rkk_ff = spd_inverse(Mkk - Mek.T @ Z)  # kinematic block of M∞⁻¹
+        # Mee = UᵀU: W = U⁻ᵀ Mek (one triangular solve), S = Mkk − WᵀW (a symmetric rank-k
+        # update, half a product), and Zᵀv = Wᵀ U⁻ᵀ v for the few vectors that need Z
+        W = sla.solve_triangular(cf_e[0], Mek, trans="T", lower=False, check_finite=False)
+        S = sla.blas.dsyrk(-1.0, W, beta=1.0, c=Mkk, trans=1, lower=0)
+        Rkk_ff = spd_inverse(S)  # kinematic block of M∞⁻¹ (the upper triangle of S is read)
+
+    def zt(v: np.ndarray) -> np.ndarray:
+        return W.T @ sla.solve_triangular(cf_e[0], v, trans="T", lower=False,
+                                          check_finite=False)
     L = _lubrication_sparse(loc, blocks, na) if len(loc) else None
     Rkk = Rkk_ff
     if L is not None:
@@ -117,21 +124,42 @@ def _schur_route(
         add_pair_blocks(Rkk, np.where(loc < nk, loc, -1), blocks)
     Pk = P[:nk]
     w_k, w_e = w[:nk], w[nk:]
-    Rw_k = Rkk_ff @ (w_k - Z.T @ w_e)
+    Rw_k = Rkk_ff @ (w_k - zt(w_e))
     if L is not None:
         Rw_k += (L @ w)[:nk]
     Rw_k += f_c[:nk]
-    RPk = np.asarray((Pk.T @ Rkk).T)  # Rkk symmetric
-    A = np.asarray(Pk.T @ RPk)
+    perm = _permutation(Pk)
+    if perm is not None:  # free spheres: the bodies' rows are the kinematic rows
+        A = Rkk[np.ix_(perm, perm)]
+    else:
+        RPk = np.asarray((Pk.T @ Rkk).T)  # Rkk symmetric
+        A = np.asarray(Pk.T @ RPk)
     q = _body_solve(0.5 * (A + A.T), F_ext - Pk.T @ Rw_k, bt)
     v = np.asarray(P @ q).ravel() + w
     # far-field forces f_ff = M⁻¹ v from the Schur pieces, then the lubrication part
-    f_k = Rkk_ff @ (v[:nk] - Z.T @ v[nk:])
+    f_k = Rkk_ff @ (v[:nk] - zt(v[nk:]))
     f_e = sla.cho_solve(cf_e, v[nk:] - Mek @ f_k, check_finite=False)
     f = np.concatenate([f_k, f_e])
     if L is not None:
         f += L @ v
     return q, f + f_c
+
+
+def _permutation(P: np.ndarray | sps.spmatrix) -> np.ndarray | None:
+    """perm with P[perm[c], c] = 1 the only non-zeros, if the projection P is a permutation
+    (every body a free sphere); then Pᵀ R P = R[perm][:, perm], and the products, ~0.5 s
+    at 1000 spheres, are skipped.  None otherwise."""
+    if P.shape[0] != P.shape[1]:
+        return None
+    c = sps.csc_matrix(P)
+    n = P.shape[0]
+    c.eliminate_zeros()
+    if c.nnz != n or not np.array_equal(c.indptr, np.arange(n + 1)) or np.any(c.data != 1.0):
+        return None
+    perm = c.indices
+    if np.unique(perm).size != n:
+        return None
+    return perm
 
 
 def _body_solve(A: np.ndarray, rhs: np.ndarray, bt: BodyTerms | None) -> np.ndarray:

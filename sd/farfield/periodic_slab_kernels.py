@@ -426,21 +426,46 @@ def _fourier_modes(x: np.ndarray, H: float, kx: np.ndarray, kz: np.ndarray,
     return out
 
 
+@numba.njit(cache=True)
+def _scatter_t(M: np.ndarray, blk: np.ndarray, a: int, b: int, n: int, where: np.ndarray
+               ) -> None:
+    """Add blkᵀ as the block (rows of sphere b, columns of sphere a) of the grand matrix
+    (the reciprocal partner of :func:`sd.farfield.mobility._scatter`'s block (a, b))."""
+    ro = (3 * a, 3 * n + 3 * a, 6 * n + 5 * a)
+    co = (3 * b, 3 * n + 3 * b, 6 * n + 5 * b)
+    sz = (3, 3, 5)
+    bo = (0, 3, 6)
+    for p in range(3):
+        for i in range(sz[p]):
+            I = where[ro[p] + i]
+            if I < 0:
+                continue
+            for q in range(3):
+                for j in range(sz[q]):
+                    J = where[co[q] + j]
+                    if J >= 0:
+                        M[J, I] += blk[bo[p] + i, bo[q] + j]
+
+
 @numba.njit(cache=True, parallel=True)
 def _rpb_kernel(x: np.ndarray, H: float, Lx: float, Lz: float, basis: np.ndarray,
                 scale: np.ndarray, signs: np.ndarray, where: np.ndarray, size: int
                 ) -> np.ndarray:
-    """M_RPB of every pair at its nearest image (rows of sphere a owned by iteration a)."""
+    """M_RPB of every pair at its nearest image: the pairs b ≥ a, each block scattered with
+    its transpose (M is symmetric: Swan & Brady's RPB is reciprocal), rows balanced."""
     n = x.shape[0]
     M = np.zeros((size, size))
-    for a in numba.prange(n):
+    for t in numba.prange(2 * ((n + 1) // 2)):
+        a = _row(t, n)
+        if a < 0:
+            continue
         blk = np.empty((11, 11))
         wb = np.empty((11, 11))
         work = np.empty((3, 11, 11))
         r = np.empty(3)
         xa = np.empty(3)
         xb = np.empty(3)
-        for b in range(n):
+        for b in range(a, n):
             r[0] = x[a, 0] - x[b, 0]
             r[1] = x[a, 1] - x[b, 1]
             r[2] = x[a, 2] - x[b, 2]
@@ -464,4 +489,6 @@ def _rpb_kernel(x: np.ndarray, H: float, Lx: float, Lz: float, basis: np.ndarray
                         s = signs[i] * signs[j] if wall == 1 else 1.0
                         blk[i, j] += s * wb[i, j]
             _scatter(M, blk, a, b, n, where)
+            if b != a:
+                _scatter_t(M, blk, a, b, n, where)
     return M

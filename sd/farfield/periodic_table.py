@@ -39,7 +39,6 @@ import numpy as np
 
 from sd.farfield.periodic_slab import SlabSplit, _hankel_rule, _modes, _residual_plan
 from sd.farfield.periodic_slab_kernels import (
-    _add_pair,
     _blake_frame,
     _fourier_modes,
     _oseen_blake,
@@ -260,47 +259,72 @@ def _stencil(t: float, n: int, p: int, w: np.ndarray) -> int:
     return s
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, parallel=True, fastmath=True)
 def _table_eval(x: np.ndarray, Lx: float, values: np.ndarray, x0: float, hx: float,
                 hy: float, p: int) -> np.ndarray:
-    """Q (3n × 3n) of a monolayer from the table (module docstring)."""
+    """Q (3n × 3n) of a monolayer from the table (module docstring); ``values`` flattened
+    to (n_x, n_y, 5 n_y).
+
+    Per pair, the (p + 1)² rows of the Δx and y_i stencils are summed as contiguous runs
+    of 5(p + 1) values (the y_j stencil's nodes, five components each: SIMD), and the y_j
+    weights applied last.  ``fastmath`` only reorders these sums.
+    """
     n = x.shape[0]
     nx, ny = values.shape[0], values.shape[1]
     out = np.zeros((3 * n, 3 * n))
+    L = 5 * (p + 1)
+    # the y stencil of every sphere (first node, weights)
+    sy = np.empty(n, dtype=np.int64)
+    wy = np.empty((n, p + 1))
+    for i in range(n):
+        sy[i] = _stencil(x[i, 1] / hy, ny, p, wy[i])
     for t in numba.prange(2 * ((n + 1) // 2)):
         i = _row(t, n)
         if i < 0:
             continue
-        wi = np.empty(p + 1)
-        wj = np.empty(p + 1)
         wx = np.empty(p + 1)
-        acc = np.empty(5)
+        acc = np.empty(L)
+        r = np.empty(5)
         blk = np.zeros((3, 3))
-        si = _stencil(x[i, 1] / hy, ny, p, wi)
+        si = sy[i]
         for j in range(i, n):
             d = x[i, 0] - x[j, 0]
             d -= Lx * round(d / Lx)
-            sg = 1.0 if d >= 0.0 else -1.0
+            # xy, yx odd in Δx (and exactly 0 at Δx = 0: x → −x)
+            sg = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else 0.0)
             sx = _stencil((abs(d) - x0) / hx, nx, p, wx)
-            sj = _stencil(x[j, 1] / hy, ny, p, wj)
-            for c in range(5):
-                acc[c] = 0.0
+            c0 = 5 * sy[j]
+            acc[:] = 0.0
             for a in range(p + 1):
                 for b in range(p + 1):
-                    wab = wx[a] * wi[b]
-                    row = values[sx + a, si + b]
-                    for e in range(p + 1):
-                        w = wab * wj[e]
-                        v = row[sj + e]
-                        for c in range(5):
-                            acc[c] += w * v[c]
-            blk[0, 0] = acc[0]
-            blk[0, 1] = sg * acc[1]
-            blk[1, 0] = sg * acc[2]
-            blk[1, 1] = acc[3]
-            blk[2, 2] = acc[4]
-            _add_pair(out, i, j, blk)
+                    wab = wx[a] * wy[i, b]
+                    run = values[sx + a, si + b, c0:c0 + L]
+                    for m in range(L):
+                        acc[m] += wab * run[m]
+            r[:] = 0.0
+            for e in range(p + 1):
+                for c in range(5):
+                    r[c] += wy[j, e] * acc[5 * e + c]
+            blk[0, 0] = r[0]
+            blk[0, 1] = sg * r[1]
+            blk[1, 0] = sg * r[2]
+            blk[1, 1] = r[3]
+            blk[2, 2] = r[4]
+            for u in range(3):
+                for v in range(3):
+                    out[3 * i + u, 3 * j + v] = blk[u, v]
+    _mirror_blocks(out)
     return out
+
+
+@numba.njit(cache=True)
+def _mirror_blocks(out: np.ndarray) -> None:
+    """Fill the blocks j < i with the transposes of the blocks (j, i) (reciprocity; the
+    pair loop writes each pair once, in row order, which keeps its stores in cache)."""
+    n3 = out.shape[0]
+    for r in range(n3):
+        for c in range(3 * (r // 3)):
+            out[r, c] = out[c, r]
 
 
 def table_remainder(x: np.ndarray, table: MonolayerTable) -> np.ndarray:
@@ -311,5 +335,12 @@ def table_remainder(x: np.ndarray, table: MonolayerTable) -> np.ndarray:
     sp = table.split
     if np.any(x[:, 1] <= 0.0) or np.any(x[:, 1] >= sp.H):
         raise ValueError("every centre must lie strictly between the planes 0 < y < H")
-    return _table_eval(x, sp.Lx, table.values, table.x0, table.hx, table.hy, table.degree)
+    v = table.values
+    flat = v.reshape(v.shape[0], v.shape[1], v.shape[2] * v.shape[3])
+    # spheres in order of x: a row's pairs then walk the table in order of Δx (cache)
+    order = np.argsort(x[:, 0], kind="stable")
+    Qs = _table_eval(x[order], sp.Lx, flat, table.x0, table.hx, table.hy, table.degree)
+    inv = np.empty(3 * order.size, dtype=np.int64)
+    inv[(3 * order[:, None] + np.arange(3)).ravel()] = np.arange(3 * order.size)
+    return Qs[np.ix_(inv, inv)]
 
