@@ -11,8 +11,9 @@ import math
 import numba
 import numpy as np
 
+from sd.farfield.blake import _scatter as _scatter_blake
 from sd.farfield.blake import _wall_block
-from sd.farfield.mobility import _pair_block, _scatter, _self_block
+from sd.farfield.mobility import _pair_block, _self_block
 
 __all__: list[str] = []
 
@@ -398,7 +399,7 @@ def _fourier_sum(x: np.ndarray, H: float, A: float, kx: np.ndarray, kz: np.ndarr
     return out
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True)
 def _fourier_modes(x: np.ndarray, H: float, kx: np.ndarray, kz: np.ndarray,
                    chi: np.ndarray, wm: np.ndarray, rc_index: np.ndarray, D: np.ndarray,
                    bc: np.ndarray, gr_index: np.ndarray, gr: np.ndarray, Cc: np.ndarray,
@@ -411,7 +412,7 @@ def _fourier_modes(x: np.ndarray, H: float, kx: np.ndarray, kz: np.ndarray,
     npair = n * (n + 1) // 2
     out = np.empty((nm, 5, npair))
     ep, ex, _ = _mode_prep(x, H, kx, kz, rc_index)
-    for m in numba.prange(nm):
+    for m in range(nm):
         g = np.empty(5)
         Dm = np.empty((5, nt, 4))
         k = math.sqrt(kx[m] ** 2 + kz[m] ** 2)
@@ -424,27 +425,6 @@ def _fourier_modes(x: np.ndarray, H: float, kx: np.ndarray, kz: np.ndarray,
                     out[m, c, p] = g[c]
                 p += 1
     return out
-
-
-@numba.njit(cache=True)
-def _scatter_t(M: np.ndarray, blk: np.ndarray, a: int, b: int, n: int, where: np.ndarray
-               ) -> None:
-    """Add blkᵀ as the block (rows of sphere b, columns of sphere a) of the grand matrix
-    (the reciprocal partner of :func:`sd.farfield.mobility._scatter`'s block (a, b))."""
-    ro = (3 * a, 3 * n + 3 * a, 6 * n + 5 * a)
-    co = (3 * b, 3 * n + 3 * b, 6 * n + 5 * b)
-    sz = (3, 3, 5)
-    bo = (0, 3, 6)
-    for p in range(3):
-        for i in range(sz[p]):
-            I = where[ro[p] + i]
-            if I < 0:
-                continue
-            for q in range(3):
-                for j in range(sz[q]):
-                    J = where[co[q] + j]
-                    if J >= 0:
-                        M[J, I] += blk[bo[p] + i, bo[q] + j]
 
 
 @numba.njit(cache=True, parallel=True)
@@ -488,7 +468,7 @@ def _rpb_kernel(x: np.ndarray, H: float, Lx: float, Lz: float, basis: np.ndarray
                     for j in range(11):
                         s = signs[i] * signs[j] if wall == 1 else 1.0
                         blk[i, j] += s * wb[i, j]
-            _scatter(M, blk, a, b, n, where)
+            _scatter_blake(M, blk, a, b, n, where, False)
             if b != a:
-                _scatter_t(M, blk, a, b, n, where)
+                _scatter_blake(M, blk, b, a, n, where, True)  # block (b, a) = blkᵀ
     return M

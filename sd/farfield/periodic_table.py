@@ -188,13 +188,13 @@ def _real_part(dx: np.ndarray, y: np.ndarray, split: SlabSplit) -> np.ndarray:
     return out
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True)
 def _hankel_nodes(y: np.ndarray, H: float, kq: np.ndarray, wchi: np.ndarray) -> np.ndarray:
     """k B̂ χ w on the Hankel nodes for every pair b ≤ c of grid heights: (nodes, 5, pairs)."""
     n = y.shape[0]
     npair = n * (n + 1) // 2
     out = np.empty((kq.shape[0], 5, npair))
-    for q in numba.prange(kq.shape[0]):
+    for q in range(kq.shape[0]):
         g = np.empty(5)
         p = 0
         for b in range(n):
@@ -206,7 +206,7 @@ def _hankel_nodes(y: np.ndarray, H: float, kq: np.ndarray, wchi: np.ndarray) -> 
     return out
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True)
 def _images_b(dx: np.ndarray, y: np.ndarray, H: float, Lx: float, Lz: float, rho_c: float
               ) -> np.ndarray:
     """Σ_{n≠0, n∈W} B(Δx + n), and −B(Δx) where n = 0 lies outside W (n_x, pairs, 5)."""
@@ -215,7 +215,7 @@ def _images_b(dx: np.ndarray, y: np.ndarray, H: float, Lx: float, Lz: float, rho
     out = np.zeros((dx.shape[0], npair, 5))
     mx = int(math.ceil(rho_c / Lx)) + 1
     mz = int(math.ceil(rho_c / Lz)) + 1
-    for a in numba.prange(dx.shape[0]):
+    for a in range(dx.shape[0]):
         blk = np.zeros((3, 3))
         p = 0
         for b in range(n):
