@@ -230,6 +230,14 @@ MUTATIONS: tuple[Mutation, ...] = (
              "ok &= np.abs(d) <= 1.0 * L[ax] + 1e-12 * L[ax]",
              "periodic planes: a pair's RPB block taken from the first copy, not its nearest "
              "image"),
+    Mutation("periodic_table_reciprocity", "sd/farfield/periodic_table.py",
+             "values[:, ic, ib, 1] = -upper[:, :, 2]", "values[:, ic, ib, 1] = upper[:, :, 2]",
+             "periodic table: the lower triangle's xy from reciprocity without the reflection "
+             "sign"),
+    Mutation("periodic_table_k0", "sd/farfield/periodic_table.py",
+             "mean = lo * (H - hi) / (H * A)  # k = 0",
+             "mean = 1.003 * lo * (H - hi) / (H * A)  # k = 0",
+             "periodic table: the k = 0 mean flow of the grid values x 1.003"),
     Mutation("integrate_ab2_sign", "sd/dynamics/integrate.py",
              "b0, b1 = 1.0 + 0.5 * h / h_prev, -0.5 * h / h_prev",
              "b0, b1 = 1.0 + 0.5 * h / h_prev, 0.5 * h / h_prev",

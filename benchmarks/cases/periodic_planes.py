@@ -262,6 +262,31 @@ def periodic_plane_cell(ctx: RunContext) -> CaseResult:
                           "beyond the tails neglected at tol = 1e-9 (a missing or double "
                           "counted piece of either sum moves with w)"))
 
+    # -- the per-cell table of a monolayer against the pair sums (a different algorithm)
+    from sd.farfield import periodic_table as pt
+
+    rows_t = []
+    for label, (H, Lx, Lz, n) in (("H=20, 40×8, 60 spheres", (20.0, 40.0, 8.0, 60)),
+                                  ("H=10, 24×4, 24 spheres", (10.0, 24.0, 4.0, 24))):
+        wt = sd.Walls(gap=H, model="plane", length=Lx, depth=Lz)
+        xt = sd.random_suspension(walls=wt, aspect_ratio=1, n_spheres=n,
+                                  seed=4).sphere_positions()
+        sp = ps.choose_split(H, Lx, Lz)
+        step = ps.table_step(H, Lx, Lz)
+        q_tab = ps.remainder(xt, sp, "table")
+        q_sum = ps.remainder(xt, sp, "ewald")
+        err = float(np.abs(q_tab - q_sum).max() * 6 * math.pi)
+        rows_t.append({"cell": label, "step": step, "error": err,
+                       "table_MB": pt.monolayer_table(sp, step).nbytes / 2**20})
+        metrics.append(Metric(
+            f"{label}: tabulated Q vs the Ewald pair sums (× 6π)", err, 0.0, 1e-7,
+            absolute=True,
+            reason="a different algorithm for the same lattice sum: grid values by matrix "
+            "products over modes and Hankel nodes, then degree-7 Lagrange interpolation; its "
+            "error at the default step min(L_z, L_x/2)/16 is O(h⁸), measured ≤ 2e-8 × 6π⁻¹ "
+            "(periodic_plane_convergence); a wrong sign, image or symmetry is ≥ 1e-4"))
+    data["table"] = rows_t
+
     # -- momentum balance: pulled bodies; force-free suspension
     wb = sd.Walls(gap=20.0, speed=1.0, model="plane", length=40.0, depth=8.0)
     pulled = sd.System(fibers=[sd.Fiber(4, (10.0, 6.0), 0.4, force=(0.7, 0.0))],
