@@ -137,3 +137,65 @@ def test_nearest_image_rpb_two_ways(mono: bool) -> None:
     a = ps.periodic_rpb(x, H, Lx, Lz, c, kernel=True)
     b = ps.periodic_rpb(x, H, Lx, Lz, c, kernel=False)
     assert np.abs(a - b).max() < 1e-12 * np.abs(a).max()
+
+
+# ------------------------------------------------------------------ the per-cell table
+def _monolayer(H: float, Lx: float, Lz: float, n: int, seed: int) -> np.ndarray:
+    walls = sd.Walls(gap=H, model="plane", length=Lx, depth=Lz)
+    return sd.random_suspension(walls=walls, aspect_ratio=1, n_spheres=n,
+                                seed=seed).sphere_positions()
+
+
+def test_table_matches_the_pair_sums_and_keeps_the_symmetries() -> None:
+    """The tabulated Q of a monolayer equals the Ewald pair sums (a different evaluation of
+    the same lattice sum) to its interpolation error (O(h⁸), measured 2e-8 × 1/6π at the
+    default step: 1e-7 leaves a margin, a wrong sign or image is ≥ 1e-4); it is exactly
+    reciprocal (Q = Qᵀ), its xz, yz blocks vanish (z → −z), and an x-reflection of the
+    configuration flips exactly the odd xy, yx components."""
+    H, Lx, Lz = 12.0, 30.0, 6.0
+    x = _monolayer(H, Lx, Lz, 20, 2)
+    sp = ps.choose_split(H, Lx, Lz)
+    Qt = ps.remainder(x, sp, "table")
+    Qe = ps.remainder(x, sp, "ewald")
+    assert np.abs(Qt - Qe).max() * 6 * math.pi < 1e-7
+    assert np.array_equal(Qt, Qt.T)
+    assert np.abs(Qt[0::3, 2::3]).max() == 0.0 and np.abs(Qt[1::3, 2::3]).max() == 0.0
+    xr = x.copy()
+    xr[:, 0] = Lx - xr[:, 0]
+    Qr = ps.remainder(xr, sp, "table")
+    S = np.tile([-1.0, 1.0, 1.0], x.shape[0])
+    assert np.abs(Qr - S[:, None] * Qt * S[None, :]).max() < 1e-15
+
+
+def test_auto_method_and_bad_requests() -> None:
+    """auto: the table for a monolayer of ≥ TABLE_MIN_SPHERES spheres, the pair sums
+    otherwise (and for a non-monolayer); a table of a 3-D configuration or an unknown method
+    is refused with a message that says what to use."""
+    sp = ps.choose_split(10.0, 40.0, 8.0)
+    x = _monolayer(10.0, 40.0, 8.0, 8, 1)
+    assert np.array_equal(ps.remainder(x, sp), ps.remainder(x, sp, "ewald"))
+    x3 = x.copy()
+    x3[0, 2] += 0.5
+    with pytest.raises(ValueError, match="method='ewald'"):
+        ps.remainder(x3, sp, "table")
+    with pytest.raises(ValueError, match="method must be one of"):
+        ps.remainder(x, sp, "fast")
+    from sd.farfield import periodic_table as pt
+
+    with pytest.raises(ValueError, match="table step must be > 0"):
+        pt.monolayer_table(sp, 0.0)
+    assert ps.TABLE_MIN_SPHERES >= 2
+
+
+def test_solve_with_the_table_equals_the_pair_sums() -> None:
+    """The solver's result through the table path equals the pair-sum path to the table's
+    error (one solve of a monolayer suspension; the boundary model's ``method``)."""
+    walls = sd.Walls(gap=12.0, model="plane", length=30.0, depth=6.0)
+    s = sd.random_suspension(walls=walls, aspect_ratio=2, areal_fraction=0.2, seed=6)
+    out = {}
+    for method in ("table", "ewald"):
+        # the resolved model with its method swapped (no System field selects it)
+        object.__setattr__(s, "_boundary", dataclasses.replace(s.boundary, method=method))
+        out[method] = sd.solve(s)
+    a, b = out["table"].body_velocity, out["ewald"].body_velocity
+    assert np.abs(a - b).max() < 1e-6 * np.abs(b).max()
