@@ -382,14 +382,15 @@ def periodic_plane_convergence(ctx: RunContext) -> CaseResult:
                                aspect_ratio=1, areal_fraction=0.2, seed=4)
     x = sus.sphere_positions()
     comp = active_index(x.shape[0], True)
-    ref = ps.periodic_plane_mobility(x, H, Lx, Lz, comp, ps.choose_split(H, Lx, Lz, 1e-13))
+    sp13 = ps.choose_split(H, Lx, Lz, 1e-13)
+    ref = ps.periodic_plane_mobility(x, H, Lx, Lz, comp, sp13, "ewald")
     scale = np.abs(ref).max()
     rows = []
     for tol in (1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10):
         sp = ps.choose_split(H, Lx, Lz, tol)
         ps.periodic_plane_mobility(x[:3], H, Lx, Lz, active_index(3, True), sp)  # warm
         t0 = time.perf_counter()
-        M = ps.periodic_plane_mobility(x, H, Lx, Lz, comp, sp)
+        M = ps.periodic_plane_mobility(x, H, Lx, Lz, comp, sp, "ewald")
         dt = time.perf_counter() - t0
         err = float(np.abs(M - ref).max() / scale)
         rows.append({"tol": tol, "error": err, "time_s": dt, "modes": sp.n_modes(),
@@ -405,6 +406,38 @@ def periodic_plane_convergence(ctx: RunContext) -> CaseResult:
     metrics.append(info_metric("time ratio tol=1e-10 / tol=1e-4", rows[-1]["time_s"]
                                / rows[1]["time_s"], 1.0, timing=True,
                                reason="the cost of six more digits"))
+    # -- the per-cell table: error against the pair sums vs grid step and degree
+    from sd.farfield import periodic_table as pt
+
+    q_ref = ps.remainder(x, sp13, "ewald")
+    rows = []
+    for step, deg in ((1.0, 7), (0.5, 7), (0.4, 7), (1.0 / 3.0, 7), (0.25, 7), (0.5, 5),
+                      (0.5, 9)):
+        t0 = time.perf_counter()
+        tab = pt.monolayer_table(sp13, step, deg)
+        t_build = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        q = pt.table_remainder(x, tab)
+        t_eval = time.perf_counter() - t0
+        err = float(np.abs(q - q_ref).max() * 6 * math.pi)
+        rows.append({"step": step, "degree": deg, "error": err, "build_s": t_build,
+                     "eval_s": t_eval, "MB": tab.nbytes / 2**20})
+        ctx.progress(f"table h={step:.3g} p={deg}: error {err:.2e}, build {t_build:.2f} s")
+        pt.monolayer_table.cache_clear()
+    data["table_sweep"] = rows
+    h7 = [r for r in rows if r["degree"] == 7]
+    order = float(np.polyfit(np.log([r["step"] for r in h7[1:]]),
+                             np.log([r["error"] for r in h7[1:]]), 1)[0])
+    metrics.append(Metric("table: observed order in the step (degree 7, h = 0.5 … 0.25)",
+                          order, 8.0, 1.5, absolute=True,
+                          reason="degree-7 Lagrange interpolation of a smooth function "
+                          "converges as h⁸; an off-by-one stencil or a kink in the tabulated "
+                          "function (a wrong image at n₀, a wrong margin) lowers the order"))
+    default = next(r for r in rows if r["step"] == 0.5 and r["degree"] == 7)
+    metrics.append(Metric("table at its default (h = 0.5, degree 7): max |ΔQ| × 6π",
+                          default["error"], 0.0, 1e-7, absolute=True,
+                          reason="the default's error budget, as stated in "
+                          "sd.farfield.periodic_table (about 2e-8 measured)"))
     # -- absolute image-sum comparison, k = 0 term included
     rows = []
     for label, (Hc, Lxc, Lzc) in (("dense cell H=10, 20×8", (10.0, 20.0, 8.0)),
