@@ -520,6 +520,7 @@ def periodic_plane_convergence(ctx: RunContext) -> CaseResult:
 def periodic_plane_speed(ctx: RunContext) -> CaseResult:
     """Best-of-3 solve times; the N sweep keeps φ ≈ 0.3 by growing L_x with N."""
     from benchmarks.registry import best_time, timing_metric
+    from sd.farfield import periodic_slab as ps
 
     metrics: list[Metric] = []
     phi = 300 * math.pi / (40.0 * 80.0)
@@ -527,8 +528,14 @@ def periodic_plane_speed(ctx: RunContext) -> CaseResult:
     rows_cell = sd.Walls(gap=40.0, length=80.0)
     s_p = sd.random_suspension(walls=per, aspect_ratio=1, areal_fraction=phi, seed=7)
     s_r = sd.random_suspension(walls=rows_cell, aspect_ratio=1, areal_fraction=phi, seed=7)
+    from sd.farfield import periodic_table as pt
+
     sd.solve(s_p)
     sd.solve(s_r)
+    pt.monolayer_table.cache_clear()
+    t0 = time.perf_counter()
+    sd.solve(s_p)  # the first solve in a cell builds its table of Q (once per cell)
+    t_first300 = t_first = time.perf_counter() - t0
     t_p = best_time(lambda: sd.solve(s_p), 3)
     t_r = best_time(lambda: sd.solve(s_r), 3)
     metrics.append(timing_metric(f"periodic planes, {s_p.n_spheres} spheres, H=40 80×8: one "
@@ -537,6 +544,15 @@ def periodic_plane_speed(ctx: RunContext) -> CaseResult:
                                0.5, timing=True, unit="s", reason="the paper's cell beside it"))
     metrics.append(info_metric("periodic planes / row cell time", t_p / t_r, 1.0, timing=True,
                                reason="the ratio, same run"))
+    metrics.append(info_metric("periodic planes, 300 spheres: first solve in the cell (builds "
+                               "the table of Q)", t_first, t_p, timing=True, unit="s",
+                               reason="once per cell and process (sd.farfield.periodic_table)"))
+    t0 = time.perf_counter()
+    ps.remainder(s_p.sphere_positions(), s_p.boundary.the_split(), "ewald")
+    t_ewald = time.perf_counter() - t0
+    metrics.append(info_metric("periodic planes, 300 spheres: Q by the Ewald pair sums (the "
+                               "method without the table)", t_ewald, t_p, timing=True,
+                               unit="s", reason="what the table replaces in every solve"))
     f8 = sd.System(fibers=[sd.Fiber(8, (40.0, 12.0), 0.7)], walls=per)
     sd.solve(f8)
     t8 = best_time(lambda: sd.solve(f8), 5)
@@ -548,9 +564,10 @@ def periodic_plane_speed(ctx: RunContext) -> CaseResult:
         w = sd.Walls(gap=40.0, model="plane", length=Lx, depth=8.0)
         s = sd.random_suspension(walls=w, aspect_ratio=1, n_spheres=n, seed=3)
         t0 = time.perf_counter()
-        sd.solve(s)  # first call: compilation for a new size is not timed
+        sd.solve(s)  # first call: compilation for a new size and the cell's table, not timed
+        t_first = time.perf_counter() - t0
         tt = best_time(lambda s=s: sd.solve(s), 2 if n >= 1000 else 3)
-        rows.append({"N": n, "Lx": Lx, "time_s": tt, "first_s": time.perf_counter() - t0})
+        rows.append({"N": n, "Lx": Lx, "time_s": tt, "first_s": t_first})
         ctx.progress(f"N={n}: {tt:.3f} s")
     p = float(np.polyfit(np.log([r["N"] for r in rows]), np.log([r["time_s"] for r in rows]),
                          1)[0])
@@ -560,4 +577,5 @@ def periodic_plane_speed(ctx: RunContext) -> CaseResult:
                                reason="fit of log t against log N: dense far field (N²) and "
                                "its Cholesky (N³) on 2 cores"))
     return CaseResult(metrics=metrics, params={"phi": phi},
-                      data={"rows": rows, "t300_periodic": t_p, "t300_rows": t_r, "t_fiber8": t8})
+                      data={"rows": rows, "t300_periodic": t_p, "t300_rows": t_r, "t_fiber8": t8,
+                            "t300_first": t_first300, "t300_ewald_q": t_ewald})
