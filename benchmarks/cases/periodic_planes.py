@@ -547,8 +547,10 @@ def periodic_plane_speed(ctx: RunContext) -> CaseResult:
     metrics.append(info_metric("periodic planes, 300 spheres: first solve in the cell (builds "
                                "the table of Q)", t_first, t_p, timing=True, unit="s",
                                reason="once per cell and process (sd.farfield.periodic_table)"))
+    x_p, sp_p = s_p.sphere_positions(), s_p.boundary.the_split()
+    ps.remainder(x_p[:3], sp_p, "ewald")  # compile
     t0 = time.perf_counter()
-    ps.remainder(s_p.sphere_positions(), s_p.boundary.the_split(), "ewald")
+    ps.remainder(x_p, sp_p, "ewald")
     t_ewald = time.perf_counter() - t0
     metrics.append(info_metric("periodic planes, 300 spheres: Q by the Ewald pair sums (the "
                                "method without the table)", t_ewald, t_p, timing=True,
