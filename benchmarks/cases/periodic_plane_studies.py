@@ -82,11 +82,13 @@ def _cost(spec: dict[str, Any]) -> float:
     "the claims, and η_r(φ) in the rows / periodic planes / Lees-Edwards cells.",
 )
 def periodic_plane_suspensions(ctx: RunContext) -> CaseResult:
-    """The study's grid (quick size in the standard suite: H = 20, L_x = 40, L_z = 8,
-    φ = 0.1, 0.3, 20 strain units) in the periodic plane cell, the row cell and the bulk."""
-    st = study(ctx.suite, ctx, "periodic planes")
-    rows_st = study(ctx.suite, ctx)  # the row cell's (shared with suspension_viscosity_*)
-    jobs = study_jobs(ctx.suite, "periodic planes")
+    """The study's fractions (the "mid" grid in the standard suite: the quick cell H = 20,
+    L_x = 40, L_z = 8, φ = 0.05, 0.1, 0.2, 0.3, 20 strain units) in the periodic plane cell,
+    the row cell and the bulk."""
+    grid = "mid" if size(ctx.suite) == "quick" else "full"
+    st = study(ctx.suite, ctx, "periodic planes", grid)
+    rows_st = study(ctx.suite, ctx, "rows", grid)  # runs shared with suspension_viscosity_*
+    jobs = study_jobs(ctx.suite, "periodic planes", grid)
     ctx.progress(f"Lees-Edwards: {len(jobs)} runs")
     bulk = pool_map(bulk_run, jobs, min(2, len(jobs)), _cost)
     metrics: list[Metric] = []
@@ -103,7 +105,7 @@ def periodic_plane_suspensions(ctx: RunContext) -> CaseResult:
     bpts = {(b["a_r"], b["phi"]): b for b in bulk}
     table = []
     for a in BODIES:
-        for phi in STUDY[size(ctx.suite)]["phis"]:
+        for phi in STUDY[grid]["phis"]:
             p, q, b = pts[(a, phi)], rpts[(a, phi)], bpts[(a, phi)]
             table.append({"bodies": _label(a), "phi": phi, "phi_actual": p["phi_actual"],
                           "eta_rows": q["eta"], "eta_rows_err": q["eta_err"],

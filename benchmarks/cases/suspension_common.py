@@ -8,6 +8,7 @@ The cases are :mod:`benchmarks.cases.suspensions` (Figs 9–10 and the cost per 
 
 from __future__ import annotations
 
+import json
 import math
 import multiprocessing
 import os
@@ -45,6 +46,8 @@ CELLS = {
     "full": {"gap": 40.0, "length": 80.0, "spacing": 2.0, "depth": 8.0, "fluid_layer": 40.0},
     "quick": {"gap": 20.0, "length": 40.0, "spacing": 2.0, "depth": 8.0, "fluid_layer": 20.0},
 }
+#: the "mid" grid (the periodic-plane study of the standard suite) runs in the quick cell
+CELLS["mid"] = CELLS["quick"]
 #: the same cells with smooth no-slip planes periodic in x and z (sd.boundaries.periodic_planes)
 PERIODIC_CELLS = {k: {"gap": c["gap"], "length": c["length"], "depth": c["depth"],
                       "model": "plane"} for k, c in CELLS.items()}
@@ -55,6 +58,9 @@ STUDY = {
     "quick": {"phis": (0.1, 0.3), "strain": 20.0, "seeds": {0.1: (1,), 0.3: (1,)}},
     "full": {"phis": (0.05, 0.1, 0.2, 0.3), "strain": 25.0,
              "seeds": {0.05: (1, 2), 0.1: (1, 2), 0.2: (1,), 0.3: (1,)}},
+    # the full study's fractions in the quick cell (its runs at 0.1, 0.3 are the quick grid's)
+    "mid": {"phis": (0.05, 0.1, 0.2, 0.3), "strain": 20.0,
+            "seeds": {0.05: (1, 2), 0.1: (1,), 0.2: (1,), 0.3: (1,)}},
 }
 #: samples kept per trace in results.json (the statistics use every sample)
 TRACE_POINTS = 400
@@ -274,6 +280,8 @@ def _workers() -> int:
 # ---------------------------------------------------------------------------------------
 
 _STUDY_CACHE: dict[str, dict[str, Any]] = {}
+#: every suspension run of this process, by its job (shared between grids)
+_RUN_CACHE: dict[str, dict[str, Any]] = {}
 
 
 def size(suite: str) -> str:
@@ -281,28 +289,40 @@ def size(suite: str) -> str:
     return "full" if suite == "full" else "quick"
 
 
-def study_jobs(suite: str, cell_kind: str = "rows") -> list[dict[str, Any]]:
+def study_jobs(suite: str, cell_kind: str = "rows", grid: str | None = None
+               ) -> list[dict[str, Any]]:
     """The runs of the study for ``suite``: every body × fraction × seed, in the cell of
-    ``cell_kind`` (:data:`CELL_KINDS`)."""
-    suite = size(suite)
+    ``cell_kind`` (:data:`CELL_KINDS`); ``grid`` a :data:`STUDY` key instead of the
+    suite's size."""
+    suite = size(suite) if grid is None else grid
     p = STUDY[suite]
     cell = CELL_KINDS[cell_kind][suite]
     return [{"cell": cell, "a_r": a, "phi": phi, "seed": seed, "strain": p["strain"]}
             for a in BODIES for phi in p["phis"] for seed in p["seeds"][phi]]
 
 
-def study(suite: str, ctx: RunContext | None = None, cell_kind: str = "rows") -> dict[str, Any]:
+def _job_key(job: dict[str, Any]) -> str:
+    return json.dumps(job, sort_keys=True, default=str)
+
+
+def study(suite: str, ctx: RunContext | None = None, cell_kind: str = "rows",
+          grid: str | None = None) -> dict[str, Any]:
     """Run (once per process, suite and cell kind) and summarise the study: runs and
-    per-point means."""
-    suite = size(suite)
+    per-point means; ``grid`` a :data:`STUDY` key instead of the suite's size.  A run
+    already made for another grid (same cell, body, fraction, seed, strain) is reused."""
+    suite = size(suite) if grid is None else grid
     key = suite if cell_kind == "rows" else f"{suite}/{cell_kind}"
     if key in _STUDY_CACHE:
         return _STUDY_CACHE[key]
-    jobs = study_jobs(suite, cell_kind)
+    jobs = study_jobs(suite, cell_kind, suite)
+    todo = [j for j in jobs if _job_key(j) not in _RUN_CACHE]
     t0 = time.perf_counter()
     if ctx is not None:
-        ctx.progress(f"study ({suite}): {len(jobs)} runs on {_workers()} worker(s)")
-    runs = pool_map(run_suspension, jobs, _workers(), _cost)
+        ctx.progress(f"study ({suite}): {len(todo)} runs on {_workers()} worker(s), "
+                     f"{len(jobs) - len(todo)} reused")
+    for j, r in zip(todo, pool_map(run_suspension, todo, _workers(), _cost), strict=True):
+        _RUN_CACHE[_job_key(j)] = r
+    runs = [_RUN_CACHE[_job_key(j)] for j in jobs]
     points = []
     for a in BODIES:
         for phi in STUDY[suite]["phis"]:

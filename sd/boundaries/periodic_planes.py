@@ -14,7 +14,7 @@ plane model's (:mod:`sd.boundaries.planes`):
 
 The far field is :func:`sd.farfield.periodic_slab.periodic_plane_mobility`: RPB at the
 nearest image plus the exact periodic two-wall point-force remainder (Ewald split, error
-``tol``; for a monolayer of ≥ 100 spheres tabulated once per cell,
+``tol``; for a monolayer of ≥ 40 spheres tabulated once per cell,
 :mod:`sd.farfield.periodic_table`, ``method``).  Normal force and torque: a periodic cell
 leaves the mean pressure free, so the normal force on one wall is not defined; the sum
 over both walls per cell is exactly −Σ F_y of the bodies (a uniform auxiliary flow), zero

@@ -384,9 +384,10 @@ def blake_oseen(dx: float, dz: float, y: float, y0: float, H: float, free: bool 
 
 
 #: ``method="auto"`` tabulates Q (:mod:`sd.farfield.periodic_table`) for monolayers of at
-#: least this many spheres: the table costs about one Ewald pair sum of 300 spheres to build
-#: (once per cell and process), after which a solve of 100 spheres saves ~0.1 s.
-TABLE_MIN_SPHERES = 100
+#: least this many spheres: the table costs 0.3–1 s to build (once per cell and process),
+#: the pair sums ~13 µs a pair, so from ~40 spheres on a run of a few hundred solves gains
+#: (a suspension run of 76 spheres: 79 s → 39 s).
+TABLE_MIN_SPHERES = 40
 #: Largest table ``method="auto"`` builds (bytes); a bigger one falls back to the pair sums.
 TABLE_MAX_BYTES = 256 * 2**20
 METHODS = ("auto", "ewald", "table")
