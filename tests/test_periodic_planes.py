@@ -199,3 +199,19 @@ def test_solve_with_the_table_equals_the_pair_sums() -> None:
         out[method] = sd.solve(s)
     a, b = out["table"].body_velocity, out["ewald"].body_velocity
     assert np.abs(a - b).max() < 1e-6 * np.abs(b).max()
+
+
+def test_total_normal_force_on_the_walls_is_the_bodies_push() -> None:
+    """Periodic planes: both walls together take the bodies' net normal force (momentum
+    balance per cell, exact); per wall it is NaN; isolated planes do not report it."""
+    wb = sd.Walls(gap=20.0, speed=1.0, model="plane", length=40.0, depth=8.0)
+    pushed = sd.System(fibers=[sd.Fiber(4, (10.0, 6.0), 0.4, force=(0.0, 0.3))],
+                       spheres=[sd.Sphere((25.0, 12.0), force=(0.1, -0.05))], walls=wb)
+    st = sd.solve(pushed)
+    # exact up to the body balance's solve residual (measured 2e-10: the lubricated
+    # resistance's condition number times round-off)
+    assert st.wall_normal_force_total == pytest.approx(0.25, abs=1e-8)
+    assert np.isnan(st.wall_force[:, 1]).all()
+    iso = sd.Walls(gap=20.0, speed=1.0, model="plane")
+    st_i = sd.solve(dataclasses.replace(pushed, walls=iso))
+    assert st_i.wall_normal_force_total is None

@@ -297,6 +297,12 @@ def periodic_plane_cell(ctx: RunContext) -> CaseResult:
     metrics.append(Metric("pulled bodies: excess wall shear forces − total pull", float(excess),
                           0.5, 1e-10, reason="momentum balance (exact): the walls take the net "
                           "force on the fluid, Σ F_x = 0.7 − 0.2"))
+    metrics.append(Metric("pulled bodies: normal force on both walls (State."
+                          "wall_normal_force_total) − total push", float(
+                              stp.wall_normal_force_total), 0.1, 1e-8,
+                          reason="momentum balance (exact): the mean pressure difference "
+                          "across the gap carries the net normal force Σ F_y = 0.1; the "
+                          "solve's residual (~2e-10) sets the tolerance"))
     susp = sd.random_suspension(walls=wb, aspect_ratio=4, areal_fraction=0.2, seed=5)
     sts = sd.solve(susp)
     metrics.append(Metric("force-free suspension: wall-force η_r − stresslet η_r",

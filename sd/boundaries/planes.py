@@ -317,6 +317,8 @@ class Planes(Boundary):
             s3 = np.concatenate([s3, strain[:, 2]])
         force = plane_wall_force(pw, y, F, T_z, s3)
         state.wall_force = force
+        if pw.periodic:  # the fluid's momentum balance per cell (sd.boundaries.periodic_planes)
+            state.wall_normal_force_total = float(F[:, 1].sum())
         state.wall_torque = np.full(2, np.nan)
         state.wall_positions = np.zeros((0, 3))
         if pw.planes == ((0.0, 1),) or pw.shear_rate == 0.0:  # no Couette stress to compare

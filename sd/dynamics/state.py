@@ -36,6 +36,11 @@ class State:
     #: (CONVENTIONS.md); it includes the particle-free cell's background (wall spheres
     #: held against rotation), :func:`sd.boundaries.rows.empty_cell_torque`
     wall_torque: np.ndarray | None = None  # (2,)
+    #: periodic plane cell only: the normal force F_y the fluid exerts on both walls
+    #: together, per cell (the per-wall value is NaN there: a periodic cell leaves the mean
+    #: pressure free); by momentum balance it is Σ F_y of the bodies on the fluid, zero for
+    #: force-free bodies (CONVENTIONS.md: y up from the lower wall)
+    wall_normal_force_total: float | None = None
     #: walls only: eta_r = sigma_xy / sigma_xy(particle-free cell), sigma_xy = F_x^W / A_W
     viscosity: float | None = None
     #: walls: eta_r from the sphere stresslets (volume-average stress theorem), V = H Lx Lz;
