@@ -422,6 +422,7 @@ def periodic_plane_convergence(ctx: RunContext) -> CaseResult:
         t0 = time.perf_counter()
         tab = pt.monolayer_table(sp13, step, deg)
         t_build = time.perf_counter() - t0
+        pt.table_remainder(x[:3], tab)  # compile
         t0 = time.perf_counter()
         q = pt.table_remainder(x, tab)
         t_eval = time.perf_counter() - t0

@@ -80,9 +80,10 @@ def recommendation(tab: list[dict[str, Any]] | None = None) -> str:
          "*Reproducing the paper*: the row cell (the default), which is the paper's model "
          "with its slip (γ̇_cell = 0.909·2U/H at L_z = 8) and its wall force diluted by the "
          "pure-fluid layer. *Bulk rheology without walls*: the Lees–Edwards cell. "
-         "*Cost*: the periodic planes' far field is dense (Ewald split, `tol`), "
-         "about 1.5–2× the row cell per solve at 300 spheres on two cores "
-         "(`periodic_plane_speed`).")
+         "*Cost*: for a monolayer the periodic planes' far-field remainder is tabulated "
+         "once per cell (`sd.farfield.periodic_table`, ~1 s), after which a solve of 300 "
+         "spheres costs about half the row cell's on two cores (no wall spheres; "
+         "`periodic_plane_speed`); 3-D configurations use the Ewald pair sums.")
     if tab:
         dense = [r for r in tab if r["phi"] >= 0.3]
         if dense:
@@ -102,6 +103,16 @@ def convergence_text(case: dict[str, Any]) -> str:
              "| tol | error | time [s] | Fourier modes | ρ_c | w |", "|---|---|---|---|---|---|"]
     lines += [f"| {r['tol']:g} | {r['error']:.2e} | {r['time_s']:.3f} | {r['modes']} | "
               f"{r['rho_c']:.1f} | {r['w']:.3f} |" for r in d.get("tol_sweep", [])]
+    rows = d.get("table_sweep", [])
+    if rows:
+        lines += ["", "**The per-cell table of a monolayer** (`sd.farfield.periodic_table`): "
+                  "max |Q_table − Q_pairsums| × 6π on the same suspension, against the grid "
+                  "step h and the Lagrange degree p (error O(h^{p+1})); build once per cell, "
+                  "evaluation per solve.", "",
+                  "| h | p | error | build [s] | evaluation [s] | memory [MB] |",
+                  "|---|---|---|---|---|---|"]
+        lines += [f"| {r['step']:.3g} | {r['degree']} | {r['error']:.2e} | "
+                  f"{r['build_s']:.2f} | {r['eval_s']:.3f} | {r['MB']:.0f} |" for r in rows]
     rows = d.get("image_sum_absolute", [])
     if rows:
         lines += ["", "**Against the direct image sum** (absolute, k = 0 term included; "
@@ -138,15 +149,22 @@ def speed_text(case: dict[str, Any]) -> str:
     lines = [f"**Speed** (two cores, best of 3): 300 spheres in the default cell "
              f"{d['t300_periodic']:.3f} s (row cell {d['t300_rows']:.3f} s, ratio "
              f"{d['t300_periodic'] / d['t300_rows']:.2f}); a fiber of 8 "
-             f"{1e3 * d['t_fiber8']:.1f} ms.", "", "| N | L_x | one solve [s] |",
-             "|---|---|---|"]
-    lines += [f"| {r['N']} | {r['Lx']:.0f} | {r['time_s']:.3f} |" for r in d["rows"]]
+             f"{1e3 * d['t_fiber8']:.1f} ms."]
+    if "t300_first" in d:
+        lines[0] += (f" The first solve in the cell, which builds its table of the periodic "
+                     f"remainder Q, takes {d['t300_first']:.2f} s; Q by the Ewald pair sums "
+                     f"instead would cost {d['t300_ewald_q']:.2f} s per solve.")
+    lines += ["", "| N | L_x | one solve [s] | first solve (table, compile) [s] |",
+              "|---|---|---|---|"]
+    lines += [f"| {r['N']} | {r['Lx']:.0f} | {r['time_s']:.3f} | "
+              f"{r.get('first_s', float('nan')):.2f} |" for r in d["rows"]]
     n = [r["N"] for r in d["rows"]]
     t = [r["time_s"] for r in d["rows"]]
     if len(n) > 1:
         p = float(np.polyfit(np.log(n), np.log(t), 1)[0])
-        lines += ["", f"Cost exponent over N = {n[0]} … {n[-1]}: {p:.2f} (dense far field "
-                  "∝ N², Cholesky ∝ N³)."]
+        lines += ["", f"Cost exponent over N = {n[0]} … {n[-1]}: {p:.2f} (far field ∝ N², "
+                  "the dense Schur-complement solve ∝ N³: at N = 1000 its five LAPACK "
+                  "calls on 6000 rows take ~2 s of the total)."]
     return "\n".join(lines)
 
 
