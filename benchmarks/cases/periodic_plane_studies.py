@@ -125,3 +125,76 @@ def periodic_plane_suspensions(ctx: RunContext) -> CaseResult:
         data={"runs": st["runs"], "points": st["points"], "three_cell": table,
               "bulk": bulk, "suite": ctx.suite},
     )
+
+
+# ------------------------------------------------------------------ the wall study (Figs 3–8a)
+#: aspect ratios of the wall study in the periodic cell (the issue's a_r = 2 … 8)
+WALL_ARS = (2, 4, 8)
+
+
+@register(
+    "periodic_wall_study",
+    suite="standard",
+    solver="sd, one lubricated fiber between smooth no-slip planes periodic in x and z "
+    "(H = 40, L_x = 80, L_z = 8: the paper's cell with correct walls), RK4, one period",
+    reference="unbounded SD period far from the walls (consistency); Jeffery + "
+    "Harris-Pitman (paper eq 11) and the paper's claims (information)",
+    description="Figs 3-8a analogues in the periodic no-slip cell: period against L/2l for "
+    "a_r = 2, 4, 8, pole vaulting, η_r; the paper's claims decided on them.",
+)
+def periodic_wall_study(ctx: RunContext) -> CaseResult:
+    """a_r = 2, 4, 8 at the paper's seven centroid positions, one period after the first
+    half turn (``benchmarks.cases.wall_study.run_fiber`` with ``model="periodic"``)."""
+    import os
+
+    from benchmarks.cases.wall_claims import evaluate
+    from benchmarks.cases.wall_study import POSITIONS, run_many
+
+    jobs = [(a, p, 0.1, 2.0, 1.0, "periodic") for a in WALL_ARS for p in POSITIONS]
+    workers = min(2, os.cpu_count() or 1)
+    ctx.progress(f"{len(jobs)} runs on {workers} worker(s)")
+    rows = run_many(jobs, workers)
+    metrics: list[Metric] = []
+    for r in rows:
+        tr = r["trace"]
+        for k in ("fy", "tz", "eta_s"):  # lift and torque per wall are not defined here
+            tr.pop(k, None)
+        for k in ("t", "theta", "x", "y", "eta"):
+            tr[k] = tr[k][::2]
+        for k in ("fy_max", "fy_angle", "fy_min", "fy_min_angle", "fy_at_0_90", "tz_max",
+                  "tz_angle"):
+            r[k] = None
+        tag = f"a_r={r['a_r']} L/2l={r['L2l']:g}"
+        far = r["L2l_actual"] >= 2.5
+        metrics.append(Metric(
+            f"{tag}: T·γ̇/T_unbounded", r["T_over_unbounded"], 1.0, 0.02 if far else None,
+            kind="consistency" if far else "value",
+            reason="consistency check (sd against sd): ≥ 2.5 fiber lengths from both "
+            "planes the fiber turns as in unbounded shear (2 %, as in wall_study; the "
+            "cell's z-images of an 8-long fiber at L_z = 8 act at ~1-2 %)" if far else
+            "information: the wall effect on the period (paper Fig 4)"))
+        metrics.append(info_metric(f"{tag}: T/T_JHP", r["T_over_jhp"], 1.0,
+                                   reason="against Jeffery + Harris-Pitman (paper eq 11)"))
+        metrics.append(Metric(f"{tag}: pole-vault amplitude [a]", r["amplitude"], 0.0, None,
+                              absolute=True, reason="information (paper Fig 5)"))
+        metrics.append(info_metric(f"{tag}: period-mean η_r", r["eta_mean"], 1.0,
+                                   reason="information (paper Fig 8a), one fiber per "
+                                   "L_x L_z = 80 × 8"))
+    claims = [{"claim_id": cid, "cell": "periodic planes", "a_r": a, "found": found,
+               "detail": detail} for cid, a, found, detail in evaluate(rows, "periodic planes")]
+    for c in claims:
+        metrics.append(Metric(
+            f"claim {c['claim_id']} ({'a_r=' + str(c['a_r']) if c['a_r'] else 'all a_r'}, "
+            "7 positions): " + c["found"], 1.0, 1.0, None,
+            reason="information: the claim decided on this case's runs (the checked, "
+            f"recorded outcomes are wall_models'); {c['detail']}"))
+    table = [{"a_r": r["a_r"], "L2l": r["L2l"], "L2l_actual": r["L2l_actual"],
+              "T_over_unbounded": r["T_over_unbounded"], "T_over_jhp": r["T_over_jhp"],
+              "amplitude": r["amplitude"], "eta_mean": r["eta_mean"],
+              "eta_angle": r["eta_angle"]} for r in rows]
+    return CaseResult(
+        metrics=metrics,
+        params={"gap": 40.0, "Lx": 80.0, "Lz": 8.0, "a_r": list(WALL_ARS),
+                "positions": list(POSITIONS), "dt_gamma": 0.1, "periods": 1.0},
+        data={"runs": rows, "table": table, "claims": claims},
+    )

@@ -168,5 +168,61 @@ def speed_text(case: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-__all__ = ["three_cells", "three_cell_table", "recommendation", "convergence_text",
-           "speed_text"]
+@figure_for("periodic_wall_study")
+def wall_study_periodic(case: dict[str, Any], outdir: Path) -> list[tuple[str, str]]:
+    """Period against L/2l (Fig 4 analogue) and centroid traces (Fig 5) in the periodic
+    no-slip cell."""
+    tab = case["data"]["table"]
+    fig, axes = panels(2, 1, width=11.0, height=4.2)
+    ax = axes[0][0]
+    for a in sorted({r["a_r"] for r in tab}):
+        rr = sorted((r for r in tab if r["a_r"] == a), key=lambda r: r["L2l"])
+        ax.plot([r["L2l_actual"] for r in rr], [r["T_over_unbounded"] for r in rr], "o-",
+                ms=4, label=f"a_r = {a}")
+    ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
+    ax.set_xscale("log")
+    ax.set_xlabel("L/2l (centroid height / fiber length) [–]")
+    ax.set_ylabel("T γ̇ / T_unbounded [–]")
+    ax.set_title("period against distance from the wall (Fig 4 analogue)")
+    legend(ax, fontsize=7)
+    ax = axes[0][1]
+    for r in case["data"]["runs"]:
+        if abs(r["L2l"] - 0.75) > 1e-9:
+            continue
+        tr = r["trace"]
+        y = np.asarray(tr["y"])
+        ax.plot(tr["t"], (y - y[0]) / (2.0 * r["a_r"]), lw=0.9, label=f"a_r = {r['a_r']}")
+    ax.set_xlabel("strain γ̇t [–]")
+    ax.set_ylabel("(y_c − y_c(0)) / 2l [–]")
+    ax.set_title("centroid at L/2l = 0.75: pole vaulting (Fig 5 analogue)")
+    legend(ax, fontsize=7)
+    return [(save_figure(fig, outdir, "periodic_wall_study.png"),
+             "One fiber between smooth no-slip planes periodic in x and z (H = 40, "
+             "80 × 8). Left: period relative to unbounded shear against the centroid's "
+             "distance from the lower plane, a_r = 2, 4, 8 (L/2l = 5 is capped at "
+             "mid-gap). Right: centroid height against strain at L/2l = 0.75.")]
+
+
+@section_text_for("periodic_wall_study")
+def wall_study_periodic_text(case: dict[str, Any]) -> str:
+    """The period, pole-vault amplitude and η_r table, and the claims decided on it."""
+    tab = case["data"]["table"]
+    lines = ["**The wall study between periodic no-slip planes** (one period after the "
+             "first half turn; T against unbounded SD at γ̇ = 2U/H, the walls do not slip).",
+             "", "| a_r | L/2l | T γ̇/T_unb | T/T_JHP | pole-vault amplitude [a] | η_r |",
+             "|---|---|---|---|---|---|"]
+    lines += [f"| {r['a_r']} | {r['L2l_actual']:.3g} | {r['T_over_unbounded']:.4f} | "
+              f"{r['T_over_jhp']:.4f} | {r['amplitude']:.3f} | {r['eta_mean']:.5f} |"
+              for r in sorted(tab, key=lambda r: (r["a_r"], r["L2l"]))]
+    claims = case["data"].get("claims", [])
+    if claims:
+        lines += ["", "Claims decided on these runs (information; the recorded, checked "
+                  "outcomes for this cell are `wall_models`'):", "",
+                  "| claim | a_r | found | detail |", "|---|---|---|---|"]
+        lines += [f"| {c['claim_id']} | {c['a_r'] or 'all'} | {c['found']} | "
+                  f"{c['detail']} |" for c in claims]
+    return "\n".join(lines)
+
+
+__all__ = ["wall_study_periodic", "wall_study_periodic_text", "three_cells", "three_cell_table",
+           "recommendation", "convergence_text", "speed_text"]
