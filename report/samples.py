@@ -167,6 +167,19 @@ def _periodic_suspensions() -> dict[str, Any]:
     return {"runs": runs, "points": [], "three_cell": table, "bulk": [], "suite": "quick"}
 
 
+def _periodic_wall_study() -> dict[str, Any]:
+    pos = (0.625, 0.75, 1.0, 2.5, 5.0)
+    tab = [{"a_r": a, "L2l": p, "L2l_actual": min(p, 10.0 / a), "T_over_unbounded":
+            1 + 0.05 / p, "T_over_jhp": 1.02 + 0.05 / p, "amplitude": 0.2 / p,
+            "eta_mean": 1.001, "eta_angle": 45.0} for a in (2, 4, 8) for p in pos]
+    t = np.linspace(0, 30, 40)
+    runs = [{"a_r": a, "L2l": p, "trace": {"t": t.tolist(), "y": (2 * a * p + 0.1 * np.sin(
+        t / 5)).tolist()}} for a in (2, 4, 8) for p in pos]
+    return {"table": tab, "runs": runs,
+            "claims": [{"claim_id": "pole-vault", "cell": "periodic planes", "a_r": 4,
+                        "found": "reproduced", "detail": "amplitude 0.18a"}]}
+
+
 def _susp_consistency() -> dict[str, Any]:
     y = np.linspace(1.5, 20, 12)
     static = {str(a): {"points": [{"phi": p, "k": 1.0 + 0.1 * a, "err": 0.02}
@@ -349,6 +362,7 @@ SAMPLE_DATA: dict[str, Callable[[], dict[str, Any]]] = {
                                           for a in (2, 4) for p in (0.75, 1.0, 2.5, 5.0)]},
     "wall_models": _wall_models,
     "periodic_plane_suspensions": _periodic_suspensions,
+    "periodic_wall_study": _periodic_wall_study,
     "rigidity_scheme": lambda: {
         "dt": [0.05, 0.1, 0.2], "aspect_ratios": [2, 4],
         **{str(n): {"exact": {"T": 20.0, "theta": np.linspace(0, math.pi, 20).tolist(),
