@@ -420,26 +420,29 @@ RECORDED: dict[tuple[str, ...], tuple[str, str]] = {
     ("periodicity-lost", "quick"): (
         "not tested", "20-strain runs hold fewer than two half-periods of the a_r = 4 orbit "
         "(12.4 strain): a spectrum cannot tell periodic from random there"),
-    # the same study between smooth planes periodic in x and z (periodic_plane_suspensions,
-    # H = 20, L_x = 40, L_z = 8), recorded 2026-12-20
-    ("eta-rises-phi", "quick", "periodic planes"): (
-        "reproduced", "η_r(0.3) − η_r(0.1) = 0.17-0.29 for every body"),
-    ("fibers-above-spheres", "quick", "periodic planes"): (
-        "reproduced", "a_r = 2, 4 above spheres at φ = 0.1 (1.072, 1.100 vs 1.049) and 0.3 "
-        "(1.317, 1.394 vs 1.224)"),
-    ("phi-primary", "quick", "periodic planes"): (
-        "reproduced", "narrowly: the smallest rise (0.175, spheres) exceeds the largest "
-        "spread between bodies (0.170, φ = 0.3) — a bare comparison, as in the row cell"),
-    ("ar-fades", "quick", "periodic planes"): (
-        "not reproduced", "spread / (η_r − 1) = 0.51 ± 0.05 at φ = 0.1 and 0.43 ± 0.04 at "
-        "0.3: lower, but not significantly (z < 2)"),
-    ("start-high", "quick", "periodic planes"): (
+    # the same study between smooth planes periodic in x and z (periodic_plane_suspensions:
+    # the "mid" grid, H = 20, L_x = 40, L_z = 8, φ = 0.05 … 0.3), recorded 2026-12-20
+    ("eta-rises-phi", "mid", "periodic planes"): (
+        "reproduced", "η_r rises at every step φ = 0.05 → 0.1 → 0.2 → 0.3 for every body "
+        "(spheres 1.023, 1.049, 1.129, 1.224; a_r = 4: 1.040, 1.100, 1.253, 1.394)"),
+    ("fibers-above-spheres", "mid", "periodic planes"): (
+        "reproduced", "a_r = 2, 4 above spheres at every φ (φ = 0.05: 1.032, 1.040 vs 1.023; "
+        "φ = 0.3: 1.317, 1.394 vs 1.224)"),
+    ("phi-primary", "mid", "periodic planes"): (
+        "reproduced", "the smallest rise from φ = 0.05 to 0.3 (0.200, spheres) exceeds the "
+        "largest spread between bodies (0.170, φ = 0.3) — a bare comparison, as in the row "
+        "cell"),
+    ("ar-fades", "mid", "periodic planes"): (
+        "not reproduced", "spread / (η_r − 1) = 0.42 ± 0.08, 0.51 ± 0.05, 0.49 ± 0.03, "
+        "0.43 ± 0.04 at φ = 0.05, 0.1, 0.2, 0.3: no significant fading (z < 2)"),
+    ("start-high", "mid", "periodic planes"): (
         "partly reproduced", "a_r = 4 starts higher at φ = 0.3 (1.467 vs steady 1.394 ± "
         "0.013); a_r = 2 starts lower (1.269 vs 1.317 ± 0.014)"),
-    ("variance-phi", "quick", "periodic planes"): (
-        "partly reproduced", "var(η_r) grows 8-46× from φ = 0.1 to 0.3 for every body, but "
-        "a_r = 4 is not above a_r = 2 at φ = 0.3 (1.9e-3 vs 2.5e-3)"),
-    ("periodicity-lost", "quick", "periodic planes"): (
+    ("variance-phi", "mid", "periodic planes"): (
+        "partly reproduced", "var(η_r) grows 15-250× from φ = 0.05 to 0.3 for every body "
+        "(spheres 4.9e-7 → 1.2e-4, a_r = 4 1.4e-4 → 1.9e-3), but a_r = 4 is not above "
+        "a_r = 2 at φ = 0.3 (1.9e-3 vs 2.5e-3)"),
+    ("periodicity-lost", "mid", "periodic planes"): (
         "not tested", "20-strain runs hold fewer than two half-periods of the a_r = 4 orbit "
         "(12.4 strain)"),
 }
