@@ -395,10 +395,11 @@ METHODS = ("auto", "ewald", "table")
 
 def table_step(H: float, Lx: float, Lz: float) -> float:
     """Grid step of the table of a cell: the default 0.5, finer where the nearest
-    singularity (the z-images at L_z, the x-images at L_x/2) is closer than 8."""
+    singularity of the tabulated function (the z-images at L_z, the x-images at L_x/2, the
+    two-wall residual's second reflections at ≥ H) is closer than 8."""
     from sd.farfield.periodic_table import DEFAULT_STEP
 
-    return min(DEFAULT_STEP, min(Lz, 0.5 * Lx) / 16.0)
+    return min(DEFAULT_STEP, min(Lz, 0.5 * Lx, H) / 16.0)
 
 
 def _table_bytes(H: float, Lx: float, step: float) -> float:

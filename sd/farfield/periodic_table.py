@@ -23,9 +23,14 @@ the lower triangle y_b > y_c from reciprocity, T(Δx; y_c, y_b) = S T(Δx; y_b, 
 The grid values are the same Ewald split as the pair sums (:mod:`sd.farfield.periodic_slab`),
 but separable on the grid: the Fourier sum is Σ_m g_m(y_b, y_c) cos/sin(k_x,m Δx_a), one
 matrix product over the modes, and the filtered Blake field B^χ of each real-space image is
-the Hankel sum Σ_q J_ν(k_q ρ) g(k_q; y_b, y_c), one matrix product over the nodes.  Its
-accuracy against the pair sums is measured by the ``periodic_plane_cell`` benchmark (check)
-and its step/degree table by ``periodic_plane_convergence``.
+the Hankel sum Σ_q J_ν(k_q ρ) g(k_q; y_b, y_c), one matrix product over the nodes.
+
+Accuracy (max |Q_table − Q_pairsums| × 6π, 204 spheres in the 40 × 80 × 8 cell,
+``periodic_plane_convergence``): h = 1, 0.5, 0.4, 1/3, 0.25 at degree 7 give 5.5e-6,
+1.8e-8, 3.1e-9, 7.6e-10, 8.7e-11 (order 7.7); degree 5 and 9 at h = 0.5: 4.3e-7, 2.1e-9.
+The default h = min(0.5, δ/16), δ = min(L_z, L_x/2, H), degree 7 costs 22 MB and 0.8 s to
+build for that cell; the check against the pair sums in two other cells is in
+``periodic_plane_cell``.
 """
 
 from __future__ import annotations
@@ -52,9 +57,6 @@ __all__ = ["MonolayerTable", "DEFAULT_STEP", "DEFAULT_DEGREE", "monolayer_table"
 DEFAULT_STEP = 0.5
 #: Degree of the Lagrange interpolation in each variable (degree + 1 nodes).
 DEFAULT_DEGREE = 7
-
-_COMPONENTS = ("xx", "xy", "yx", "yy", "zz")
-
 
 @dataclass(frozen=True)
 class MonolayerTable:
