@@ -39,11 +39,11 @@ PAPER_FIGURES: tuple[PaperFigure, ...] = (
                 "the quick suite has the far-field limit only: θ(t) of unbounded chains "
                 "against Jeffery + Harris–Pitman (`jeffery_unbounded`)"),
     PaperFigure("Fig 4", "period over Jeffery's against a_r for several L/2l",
-                ("wall_study", "wall_models"), "standard",
+                ("wall_study", "wall_models", "periodic_wall_study"), "standard",
                 "the quick suite has the far-field limit: the unbounded period against a_r "
                 "(Jeffery with the Harris–Pitman and Cox r_e)"),
     PaperFigure("Fig 5", "centroid height y_c(t) (pole vaulting), a_r = 2, 4, 6, 8",
-                ("wall_study", "wall_models"), "standard"),
+                ("wall_study", "wall_models", "periodic_wall_study"), "standard"),
     PaperFigure("Fig 6", "lift F_y on the wall against θ, several a_r", ("wall_study",),
                 "standard"),
     PaperFigure("Fig 7", "torque T_z on the wall against θ, several a_r", ("wall_study",),
@@ -54,9 +54,10 @@ PAPER_FIGURES: tuple[PaperFigure, ...] = (
                                                                      "suspension_consistency"),
                 "standard"),
     PaperFigure("Fig 9", "η_r(t) of concentrated suspensions at several φ, a_r = 2, 4",
-                ("suspension_viscosity_time",), "standard"),
+                ("suspension_viscosity_time", "periodic_plane_suspensions"), "standard"),
     PaperFigure("Fig 10", "steady η_r against φ for spheres and fibers a_r = 2, 4",
-                ("suspension_viscosity_fraction", "suspension_consistency"), "standard"),
+                ("suspension_viscosity_fraction", "suspension_consistency",
+                 "periodic_plane_suspensions"), "standard"),
 )
 
 #: which column a claim metric's cell goes to
