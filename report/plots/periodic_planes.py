@@ -211,9 +211,18 @@ def wall_study_periodic_text(case: dict[str, Any]) -> str:
              "first half turn; T against unbounded SD at γ̇ = 2U/H, the walls do not slip).",
              "", "| a_r | L/2l | T γ̇/T_unb | T/T_JHP | pole-vault amplitude [a] | η_r |",
              "|---|---|---|---|---|---|"]
-    lines += [f"| {r['a_r']} | {r['L2l_actual']:.3g} | {r['T_over_unbounded']:.4f} | "
+    def pos(r: dict[str, Any]) -> str:  # nominal, and where capped at mid-gap the actual
+        capped = abs(r["L2l_actual"] - r["L2l"]) > 1e-9
+        return f"{r['L2l']:g}" + (f" (mid-gap: {r['L2l_actual']:.3g})" if capped else "")
+
+    lines += [f"| {r['a_r']} | {pos(r)} | {r['T_over_unbounded']:.4f} | "
               f"{r['T_over_jhp']:.4f} | {r['amplitude']:.3f} | {r['eta_mean']:.5f} |"
               for r in sorted(tab, key=lambda r: (r["a_r"], r["L2l"]))]
+    longest = max(tab, key=lambda r: (r["a_r"], r["L2l_actual"]))
+    lines += ["", f"The cell's z-images act on long fibers: at L_z = 8 an a_r = "
+              f"{longest['a_r']} fiber (length {2 * longest['a_r']}) at L/2l = "
+              f"{longest['L2l_actual']:.3g} turns with T γ̇/T_unb = "
+              f"{longest['T_over_unbounded']:.3f} — the same images as in the paper's cell."]
     claims = case["data"].get("claims", [])
     if claims:
         lines += ["", "Claims decided on these runs (information; the recorded, checked "
