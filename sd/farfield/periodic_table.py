@@ -42,13 +42,13 @@ from functools import lru_cache
 import numba
 import numpy as np
 
-from sd.farfield.periodic_slab import SlabSplit, _hankel_rule, _modes, _residual_plan
 from sd.farfield.periodic_slab_kernels import (
     _blake_frame,
     _fourier_modes,
     _oseen_blake,
     _row,
 )
+from sd.farfield.periodic_split import SlabSplit, _hankel_rule, _modes, _residual_plan
 
 __all__ = ["MonolayerTable", "DEFAULT_STEP", "DEFAULT_DEGREE", "monolayer_table",
            "table_remainder"]
