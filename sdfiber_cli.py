@@ -81,7 +81,7 @@ def _bench_default(args: argparse.Namespace) -> int:
     from benchmarks.runner import run
     from report.build import build_report
 
-    doc = run(suite="quick", out=args.out)
+    doc = run(suite="quick", out=args.out, warm_ahead=True)
     md, html = build_report(results=Path(args.out) / "results.json", out=Path(args.out) / "report")
     print(f"wrote {md}\nwrote {html}")
     return _verdict(doc)

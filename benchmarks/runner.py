@@ -28,6 +28,7 @@ import json
 import os
 import time
 import traceback
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -177,16 +178,37 @@ def run(
     out: str | Path = "results",
     verbose: bool = True,
     stop_on_failure: bool = False,
+    warm_ahead: bool = False,
 ) -> dict[str, Any]:
     """Run the selected cases, print the table and write ``out/results.json``.
 
     ``stop_on_failure``: stop after the first case that fails or errors (the
     mutation runs use it; the results file then holds the cases run so far).
+    ``warm_ahead``: a helper process compiles the later cases' kernels meanwhile
+    (:mod:`benchmarks.warm_ahead`; the main job uses it).
     """
+    from benchmarks import warm_ahead as wa
+
     cases = select_cases(suite, names)
     outdir = Path(out)
     outdir.mkdir(parents=True, exist_ok=True)
     path = outdir / "results.json"
+    progress = outdir / ".warm_ahead_progress"
+    helper = wa.start([c.name for c in cases], progress, suite) if warm_ahead else None
+    try:
+        return _run_cases(cases, suite, names, path, verbose, stop_on_failure,
+                          lambda i: wa.mark(progress, i) if helper is not None else None,
+                          helper is not None)
+    finally:
+        if helper is not None:
+            wa.stop(helper, progress)
+
+
+def _run_cases(cases: list, suite: str, names: list[str] | None, path: Path, verbose: bool,
+               stop_on_failure: bool, at: Callable[[int], None], helper: bool
+               ) -> dict[str, Any]:
+    """The loop of :func:`run`; ``at(i)`` is called as case i (1-based) starts, ``helper``
+    says whether a compile-ahead helper ran beside (recorded in the results)."""
     doc: dict[str, Any] = {
         "schema": SCHEMA,
         "created": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
@@ -194,10 +216,12 @@ def run(
         "suite": suite if not names else "selection",
         "machine": machine_info(),
         "paper_claims": claims_catalog(),
+        "warm_ahead": helper,
         "cases": [],
     }
     ctx = RunContext(suite=suite, verbose=verbose)
     for i, case in enumerate(cases, 1):
+        at(i)
         if verbose:
             print(f"[{i}/{len(cases)}] {case.name} ...", flush=True)
         rec = run_case(case, ctx)
