@@ -277,14 +277,15 @@ def periodic_plane_cell(ctx: RunContext) -> CaseResult:
         q_sum = ps.remainder(xt, sp, "ewald")
         err = float(np.abs(q_tab - q_sum).max() * 6 * math.pi)
         rows_t.append({"cell": label, "step": step, "error": err,
-                       "table_MB": pt.monolayer_table(sp, step).nbytes / 2**20})
+                       "table_MB": pt.table_nbytes(sp) / 2**20})
         metrics.append(Metric(
             f"{label}: tabulated Q vs the Ewald pair sums (× 6π)", err, 0.0, 1e-7,
             absolute=True,
             reason="a different algorithm for the same lattice sum: grid values by matrix "
             "products over modes and Hankel nodes, then degree-7 Lagrange interpolation; its "
-            "error at the default step min(L_z, L_x/2)/16 is O(h⁸), measured ≤ 2e-8 × 6π⁻¹ "
-            "(periodic_plane_convergence); a wrong sign, image or symmetry is ≥ 1e-4"))
+            "error at the default step min(0.5, min(L_z, L_x/2, H)/16) is O(h⁸), measured "
+            "≤ 2e-8 × 6π⁻¹ (periodic_plane_convergence); a wrong sign, image or symmetry is "
+            "≥ 1e-4"))
     data["table"] = rows_t
 
     # -- momentum balance: pulled bodies; force-free suspension
@@ -430,7 +431,7 @@ def periodic_plane_convergence(ctx: RunContext) -> CaseResult:
         rows.append({"step": step, "degree": deg, "error": err, "build_s": t_build,
                      "eval_s": t_eval, "MB": tab.nbytes / 2**20})
         ctx.progress(f"table h={step:.3g} p={deg}: error {err:.2e}, build {t_build:.2f} s")
-        pt.monolayer_table.cache_clear()
+        pt.clear_tables()
     data["table_sweep"] = rows
     h7 = [r for r in rows if r["degree"] == 7]
     order = float(np.polyfit(np.log([r["step"] for r in h7[1:]]),
@@ -539,7 +540,7 @@ def periodic_plane_speed(ctx: RunContext) -> CaseResult:
 
     sd.solve(s_p)
     sd.solve(s_r)
-    pt.monolayer_table.cache_clear()
+    pt.clear_tables()
     t0 = time.perf_counter()
     sd.solve(s_p)  # the first solve in a cell builds its table of Q (once per cell)
     t_first300 = t_first = time.perf_counter() - t0

@@ -77,9 +77,14 @@ from sd.farfield.periodic_split import (
     SlabSplit,
     _bessel_table,
     _hankel_rule,
-    _modes,
     _residual_plan,
     choose_split,
+)
+from sd.farfield.periodic_table import (
+    monolayer_table,
+    table_nbytes,
+    table_remainder,
+    table_step,  # noqa: F401  (re-exported: the table's grid step is this module's API too)
 )
 from sd.nearfield import periodic_wrap
 
@@ -169,22 +174,13 @@ def oseen_remainder(x: np.ndarray, split: SlabSplit) -> np.ndarray:
     """Q (3n × 3n, U–F rows x, y, z per sphere): the periodic two-wall point-force tensor
     minus the superposed Blake tensor at the nearest image (module docstring)."""
     x = _check(x, split.H)
-    kx, kz = _modes(split.Lx, split.Lz, split.k_max)
-    wm = np.ones(kx.size)
-    if x.shape[0] and np.ptp(x[:, 2]) == 0.0:
-        # a monolayer (one z): the modes (k_x, ±k_z) give the same even components and
-        # cancelling odd ones (sin(k_z Δz) = 0), so sum k_z ≥ 0 with weight 2
-        keep = (kz >= 0.0) | (kx == 0.0)
-        kx, kz = kx[keep], kz[keep]
-        wm = np.where((kx > 0.0) & (kz > 0.0), 2.0, 1.0)
+    kx, kz, wm = split.fourier_modes(x.shape[0] > 0 and np.ptp(x[:, 2]) == 0.0)
     k = np.hypot(kx, kz)
-    from scipy.special import erfc
-
-    chi_m = 0.5 * erfc((k - split.k_m) / split.w)
+    chi_m = split.chi(k)
     F = _fourier_sum(x, split.H, split.Lx * split.Lz, kx, kz, chi_m * wm, wm,
                      *_residual_plan(x, split, k))
     kq, wq = _hankel_rule(split.k_filter, split.rho_c)
-    chi_q = 0.5 * erfc((kq - split.k_m) / split.w)
+    chi_q = split.chi(kq)
     tab = _bessel_table(float(kq.max() * split.rho_c))
     R = _real_sum(x, split.H, split.Lx, split.Lz, split.rho_c, kq, wq, chi_q, tab)
     return F + R
@@ -225,19 +221,6 @@ TABLE_MAX_BYTES = 256 * 2**20
 METHODS = ("auto", "ewald", "table")
 
 
-def table_step(H: float, Lx: float, Lz: float) -> float:
-    """Grid step of the table of a cell: the default 0.5, finer where the nearest
-    singularity of the tabulated function (the z-images at L_z, the x-images at L_x/2, the
-    two-wall residual's second reflections at ≥ H) is closer than 8."""
-    from sd.farfield.periodic_table import DEFAULT_STEP
-
-    return min(DEFAULT_STEP, min(Lz, 0.5 * Lx, H) / 16.0)
-
-
-def _table_bytes(H: float, Lx: float, step: float) -> float:
-    return 8.0 * 5 * (0.5 * Lx / step + 10) * (H / step + 2) ** 2
-
-
 def remainder(x: np.ndarray, split: SlabSplit, method: str = "auto") -> np.ndarray:
     """Q by ``method``: "ewald" (:func:`oseen_remainder`), "table" (a monolayer only:
     :func:`sd.farfield.periodic_table.table_remainder`) or "auto" (the table for a monolayer
@@ -246,18 +229,15 @@ def remainder(x: np.ndarray, split: SlabSplit, method: str = "auto") -> np.ndarr
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     n = x.shape[0]
     mono = n > 0 and np.ptp(x[:, 2]) == 0.0
-    step = table_step(split.H, split.Lx, split.Lz)
     if method == "auto":
         method = ("table" if mono and n >= TABLE_MIN_SPHERES
-                  and _table_bytes(split.H, split.Lx, step) <= TABLE_MAX_BYTES else "ewald")
+                  and table_nbytes(split) <= TABLE_MAX_BYTES else "ewald")
     if method == "ewald":
         return oseen_remainder(x, split)
     if not mono:
         raise ValueError("method='table' needs a monolayer (every sphere at one z); "
                          "use method='ewald' or 'auto'")
-    from sd.farfield.periodic_table import monolayer_table, table_remainder
-
-    return table_remainder(x, monolayer_table(split, step))
+    return table_remainder(x, monolayer_table(split))
 
 
 def periodic_plane_mobility(x: np.ndarray, H: float, Lx: float, Lz: float,

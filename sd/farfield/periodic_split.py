@@ -54,6 +54,23 @@ class SlabSplit:
         decays as e^{-kH} at worst)."""
         return max(2.0 * self.c * self.w, -math.log(self.tol) / self.H)
 
+    def chi(self, k: np.ndarray) -> np.ndarray:
+        """The filter χ(k) = ½ erfc((k − k_m)/w) (:mod:`sd.farfield.periodic_slab`)."""
+        from scipy.special import erfc
+
+        return 0.5 * erfc((np.asarray(k) - self.k_m) / self.w)
+
+    def fourier_modes(self, monolayer: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(k_x, k_z, weight) of the Fourier sum's half-plane modes; for a ``monolayer``
+        (one z) the modes (k_x, ±k_z) give the same even components and cancelling odd
+        ones (sin(k_z Δz) = 0), so only k_z ≥ 0 is kept, with weight 2 where both exist."""
+        kx, kz = _modes(self.Lx, self.Lz, self.k_max)
+        if not monolayer:
+            return kx, kz, np.ones(kx.size)
+        keep = (kz >= 0.0) | (kx == 0.0)
+        kx, kz = kx[keep], kz[keep]
+        return kx, kz, np.where((kx > 0.0) & (kz > 0.0), 2.0, 1.0)
+
     @property
     def k_filter(self) -> float:
         """Where χ falls below tol: 2cw (the end of the Hankel rule)."""

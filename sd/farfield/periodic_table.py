@@ -48,10 +48,10 @@ from sd.farfield.periodic_slab_kernels import (
     _oseen_blake,
     _row,
 )
-from sd.farfield.periodic_split import SlabSplit, _hankel_rule, _modes, _residual_plan
+from sd.farfield.periodic_split import SlabSplit, _hankel_rule, _residual_plan
 
 __all__ = ["MonolayerTable", "DEFAULT_STEP", "DEFAULT_DEGREE", "monolayer_table",
-           "table_remainder"]
+           "table_remainder", "table_step", "table_nbytes", "clear_tables"]
 
 #: Grid step (Δx and y) of the table, in sphere radii.
 DEFAULT_STEP = 0.5
@@ -76,22 +76,57 @@ class MonolayerTable:
         return int(self.values.nbytes)
 
 
-@lru_cache(maxsize=4)
-def monolayer_table(split: SlabSplit, step: float = DEFAULT_STEP,
+def table_step(H: float, Lx: float, Lz: float) -> float:
+    """Grid step of the table of a cell: the default 0.5, finer where the nearest
+    singularity of the tabulated function (the z-images at L_z, the x-images at L_x/2, the
+    two-wall residual's second reflections at ≥ H) is closer than 8."""
+    return min(DEFAULT_STEP, min(Lz, 0.5 * Lx, H) / 16.0)
+
+
+def _grid(split: SlabSplit, step: float, degree: int
+          ) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """The nodes (Δx, y) of the table and their spacings (h_x, h_y): y on [0, H], Δx on
+    [0, L_x/2] with a margin of (degree + 1)/2 nodes either side (centred stencils at 0 and
+    L_x/2)."""
+    ny = max(int(math.ceil(split.H / step)), degree) + 1
+    hy = split.H / (ny - 1)
+    nx_half = max(int(math.ceil(0.5 * split.Lx / step)), 1)
+    hx = 0.5 * split.Lx / nx_half
+    margin = (degree + 1) // 2
+    return np.arange(-margin, nx_half + margin + 1) * hx, np.arange(ny) * hy, hx, hy
+
+
+def table_nbytes(split: SlabSplit, step: float | None = None,
+                 degree: int = DEFAULT_DEGREE) -> int:
+    """Memory the table of ``split`` would hold (``step`` None: :func:`table_step`)."""
+    dx, y, _, _ = _grid(split, table_step(split.H, split.Lx, split.Lz) if step is None
+                        else step, degree)
+    return 8 * 5 * dx.size * y.size ** 2
+
+
+def monolayer_table(split: SlabSplit, step: float | None = None,
                     degree: int = DEFAULT_DEGREE) -> MonolayerTable:
-    """The table of ``split``'s cell (cached: a cell's table is built once per process)."""
+    """The table of ``split``'s cell at grid ``step`` (None: :func:`table_step`), cached:
+    a cell's table is built once per process (:func:`clear_tables` frees them)."""
+    if step is None:
+        step = table_step(split.H, split.Lx, split.Lz)
     if not step > 0.0:
         raise ValueError(f"table step must be > 0, got {step}")
     if degree < 1:
         raise ValueError(f"table degree must be ≥ 1, got {degree}")
-    H, Lx = split.H, split.Lx
-    ny = max(int(math.ceil(H / step)), degree) + 1
-    hy = H / (ny - 1)
-    nx_half = max(int(math.ceil(0.5 * Lx / step)), 1)
-    hx = 0.5 * Lx / nx_half
-    margin = (degree + 1) // 2
-    dx = (np.arange(-margin, nx_half + margin + 1)) * hx
-    y = np.arange(ny) * hy
+    return _build(split, float(step), int(degree))
+
+
+def clear_tables() -> None:
+    """Free the cached tables."""
+    _build.cache_clear()
+
+
+@lru_cache(maxsize=4)
+def _build(split: SlabSplit, step: float, degree: int) -> MonolayerTable:
+    """The grid values (module docstring) of :func:`monolayer_table`."""
+    dx, y, hx, hy = _grid(split, step, degree)
+    ny = y.size
     upper = _fourier_part(dx, y, split) + _real_part(dx, y, split)  # (n_x, pairs, 5)
     values = np.empty((dx.size, ny, ny, 5))
     ib, ic = np.triu_indices(ny)
@@ -102,21 +137,16 @@ def monolayer_table(split: SlabSplit, step: float = DEFAULT_STEP,
     values[:, ic, ib, 2] = -upper[:, :, 1]
     values[:, ic, ib, 3] = upper[:, :, 3]
     values[:, ic, ib, 4] = upper[:, :, 4]
-    return MonolayerTable(split, hx, hy, float(dx[0]), int(degree), values)
+    return MonolayerTable(split, hx, hy, float(dx[0]), degree, values)
 
 
 def _fourier_part(dx: np.ndarray, y: np.ndarray, split: SlabSplit) -> np.ndarray:
     """(1/A) Σ_k [B̂χ + r̂] e^{ik_x Δx} + the k = 0 mean flow on the grid (n_x, pairs, 5),
     the modes ±k_z folded (Δz = 0)."""
-    from scipy.special import erfc
-
     H, A = split.H, split.Lx * split.Lz
-    kx, kz = _modes(split.Lx, split.Lz, split.k_max)
-    keep = (kz >= 0.0) | (kx == 0.0)
-    kx, kz = kx[keep], kz[keep]
-    wm = np.where((kx > 0.0) & (kz > 0.0), 2.0, 1.0)
+    kx, kz, wm = split.fourier_modes(monolayer=True)
     k = np.hypot(kx, kz)
-    chi = 0.5 * erfc((k - split.k_m) / split.w) * wm
+    chi = split.chi(k) * wm
     pts = np.column_stack([np.zeros_like(y), y, np.zeros_like(y)])
     g = _fourier_modes(pts, H, kx, kz, chi, wm, *_residual_plan(pts, split, k))
     ck, sk = kx / k, kz / k
@@ -151,12 +181,11 @@ def _images(dx: np.ndarray, split: SlabSplit) -> tuple[np.ndarray, np.ndarray, n
 
 def _real_part(dx: np.ndarray, y: np.ndarray, split: SlabSplit) -> np.ndarray:
     """Σ_{n∈W}(B − B^χ)(Δx + n) − B(Δx) on the grid (n_x, pairs, 5)."""
-    from scipy.special import erfc, jv
+    from scipy.special import jv
 
     H = split.H
     kq, wq = _hankel_rule(split.k_filter, split.rho_c)
-    chi = 0.5 * erfc((kq - split.k_m) / split.w)
-    gq = _hankel_nodes(y, H, kq, wq * chi)  # (nodes, 5, pairs)
+    gq = _hankel_nodes(y, H, kq, wq * split.chi(kq))  # (nodes, 5, pairs)
     npair = gq.shape[2]
     out = _images_b(dx, y, H, split.Lx, split.Lz, split.rho_c)
     a_idx, rx, rz = _images(dx, split)
