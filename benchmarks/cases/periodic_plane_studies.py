@@ -156,14 +156,10 @@ def periodic_wall_study(ctx: RunContext) -> CaseResult:
     rows = run_many(jobs, workers)
     metrics: list[Metric] = []
     for r in rows:
-        tr = r["trace"]
-        for k in ("fy", "tz", "eta_s"):  # lift and torque per wall are not defined here
-            tr.pop(k, None)
+        tr = r["trace"]  # kept for the centroid figure, every second sample
+        tr.pop("eta_s")
         for k in ("t", "theta", "x", "y", "eta"):
             tr[k] = tr[k][::2]
-        for k in ("fy_max", "fy_angle", "fy_min", "fy_min_angle", "fy_at_0_90", "tz_max",
-                  "tz_angle"):
-            r[k] = None
         tag = f"a_r={r['a_r']} L/2l={r['L2l']:g}"
         far = r["L2l_actual"] >= 2.5
         metrics.append(Metric(

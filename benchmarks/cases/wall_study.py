@@ -89,7 +89,7 @@ def run_fiber(a_r: int, L2l: float, dt_gamma: float = 0.1, spacing: float = 2.0,
     def extremum_angle(q: np.ndarray) -> float:
         return angle_of(int(np.argmax(np.abs(q[sel]))))
 
-    return {
+    out = {
         "a_r": a_r, "L2l": L2l, "L2l_actual": yc / (2.0 * a_r), "yc0": yc,
         "dt_gamma": dt_gamma, "spacing": spacing, "model": model,
         "T": T * g, "T_cell": T * g_cell, "T_over_jhp": T * g / jhp,
@@ -112,6 +112,13 @@ def run_fiber(a_r: int, L2l: float, dt_gamma: float = 0.1, spacing: float = 2.0,
                   "eta": eta.tolist(), "eta_s": traj.viscosity_stresslet.tolist(),
                   "period_window": [float(after[0] * g), float((after[0] + T) * g)]},
     }
+    if plane:  # lift and torque per wall are not defined on infinite planes (NaN in State)
+        for k in ("fy_max", "fy_angle", "fy_min", "fy_min_angle", "fy_at_0_90", "tz_max",
+                  "tz_angle"):
+            out[k] = None
+        out["trace"].pop("fy")
+        out["trace"].pop("tz")
+    return out
 
 
 def _claims_table(rows: list[dict[str, Any]], cell: str) -> list[dict[str, Any]]:
@@ -330,13 +337,6 @@ def wall_models(ctx: RunContext) -> CaseResult:
     workers = min(2, os.cpu_count() or 1)
     ctx.progress(f"{len(jobs)} runs on {workers} worker(s)")
     rows = run_many(jobs, workers)
-    for r in rows:
-        if r["model"] in ("plane", "periodic"):  # not defined per wall (sd.boundaries.planes)
-            for k in ("fy_max", "fy_angle", "fy_min", "fy_min_angle", "fy_at_0_90", "tz_max",
-                      "tz_angle"):
-                r[k] = None
-            r["trace"].pop("fy")
-            r["trace"].pop("tz")
     by = {(r["model"], r["a_r"], r["L2l"]): r for r in rows}
     metrics, table = [], []
     for a in ars:
