@@ -18,8 +18,9 @@ nearest image plus the exact periodic two-wall point-force remainder (Ewald spli
 :mod:`sd.farfield.periodic_table`, ``method``).  Normal force and torque: a periodic cell
 leaves the mean pressure free, so the normal force on one wall is not defined; the sum
 over both walls per cell is exactly −Σ F_y of the bodies (a uniform auxiliary flow), zero
-for force-free bodies, and is what a periodic cell can report.  The per-wall normal force
-and the wall torque are NaN, as for isolated planes.
+for force-free bodies, and is what a periodic cell reports
+(``State.wall_normal_force_total``).  The per-wall normal force and the wall torque are NaN,
+as for isolated planes.
 """
 
 from __future__ import annotations
@@ -34,6 +35,8 @@ from sd.farfield.periodic_slab import DEFAULT_TOL, SlabSplit, choose_split, peri
 
 if TYPE_CHECKING:
     from sd.bodies.system import System
+    from sd.boundaries.base import SolveContext
+    from sd.dynamics.state import State
 
 __all__ = ["PeriodicPlanes", "NAME", "applies", "build"]
 
@@ -69,6 +72,12 @@ class PeriodicPlanes(Planes):
         w = self.walls
         return periodic_plane_mobility(x, w.gap, w.length, w.depth, components,
                                        self.the_split(), self.method)
+
+    def observe(self, ctx: SolveContext, state: State) -> None:
+        """The planes' observables, and the normal force on both walls per cell: by the
+        fluid's momentum balance, Σ F_y of what acts on it (module docstring)."""
+        super().observe(ctx, state)
+        state.wall_normal_force_total = float(self.fluid_loads(ctx)[1][:, 1].sum())
 
     def pair_rules(self, t: float) -> dict:
         """Periodic in x and z; each pair once at its nearest image."""

@@ -300,9 +300,12 @@ class Planes(Boundary):
             blocks = np.concatenate([blocks.reshape(-1, 22, 22), p_blocks])
         return loc, blocks, f_c
 
-    def observe(self, ctx: SolveContext, state: State) -> None:
-        """Wall force, η_r and the stresslet η_r (module docstring)."""
-        pw = self.walls
+    @staticmethod
+    def fluid_loads(ctx: SolveContext) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                 np.ndarray]:
+        """(y, F, T_z, s3) of everything that acts on the fluid: per sphere its height, the
+        force (x, y) and torque it exerts on the fluid and its stresslet's e₃ coordinate,
+        then the bodies' one-body corrections at their centroids."""
         x, f = ctx.x, ctx.f
         n = x.shape[0]
         rows = sphere_rows(n, np.arange(n))
@@ -315,10 +318,13 @@ class Planes(Boundary):
             F = np.vstack([F, kin[:, :2]])
             T_z = np.concatenate([T_z, kin[:, 2]])
             s3 = np.concatenate([s3, strain[:, 2]])
-        force = plane_wall_force(pw, y, F, T_z, s3)
+        return y, F, T_z, s3
+
+    def observe(self, ctx: SolveContext, state: State) -> None:
+        """Wall force, η_r and the stresslet η_r (module docstring)."""
+        pw = self.walls
+        force = plane_wall_force(pw, *self.fluid_loads(ctx))
         state.wall_force = force
-        if pw.periodic:  # the fluid's momentum balance per cell (sd.boundaries.periodic_planes)
-            state.wall_normal_force_total = float(F[:, 1].sum())
         state.wall_torque = np.full(2, np.nan)
         state.wall_positions = np.zeros((0, 3))
         if pw.planes == ((0.0, 1),) or pw.shear_rate == 0.0:  # no Couette stress to compare
