@@ -529,6 +529,7 @@ def periodic_plane_speed(ctx: RunContext) -> CaseResult:
     """Best-of-3 solve times; the N sweep keeps φ ≈ 0.3 by growing L_x with N."""
     from benchmarks.registry import best_time, timing_metric
     from sd.farfield import periodic_slab as ps
+    from sd.farfield import periodic_table as pt
 
     metrics: list[Metric] = []
     phi = 300 * math.pi / (40.0 * 80.0)
@@ -536,14 +537,12 @@ def periodic_plane_speed(ctx: RunContext) -> CaseResult:
     rows_cell = sd.Walls(gap=40.0, length=80.0)
     s_p = sd.random_suspension(walls=per, aspect_ratio=1, areal_fraction=phi, seed=7)
     s_r = sd.random_suspension(walls=rows_cell, aspect_ratio=1, areal_fraction=phi, seed=7)
-    from sd.farfield import periodic_table as pt
-
     sd.solve(s_p)
     sd.solve(s_r)
     pt.clear_tables()
     t0 = time.perf_counter()
     sd.solve(s_p)  # the first solve in a cell builds its table of Q (once per cell)
-    t_first300 = t_first = time.perf_counter() - t0
+    t_first300 = time.perf_counter() - t0
     t_p = best_time(lambda: sd.solve(s_p), 3)
     t_r = best_time(lambda: sd.solve(s_r), 3)
     metrics.append(timing_metric(f"periodic planes, {s_p.n_spheres} spheres, H=40 80×8: one "
@@ -553,7 +552,7 @@ def periodic_plane_speed(ctx: RunContext) -> CaseResult:
     metrics.append(info_metric("periodic planes / row cell time", t_p / t_r, 1.0, timing=True,
                                reason="the ratio, same run"))
     metrics.append(info_metric("periodic planes, 300 spheres: first solve in the cell (builds "
-                               "the table of Q)", t_first, t_p, timing=True, unit="s",
+                               "the table of Q)", t_first300, t_p, timing=True, unit="s",
                                reason="once per cell and process (sd.farfield.periodic_table)"))
     x_p, sp_p = s_p.sphere_positions(), s_p.boundary.the_split()
     ps.remainder(x_p[:3], sp_p, "ewald")  # compile
