@@ -166,17 +166,19 @@ def _fourier_part(dx: np.ndarray, y: np.ndarray, split: SlabSplit) -> np.ndarray
     return out
 
 
-def _images(dx: np.ndarray, split: SlabSplit) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The real-space images within ρ_c of each grid Δx: (node index, r_x, r_z), the image
-    n = 0 included."""
+def _images(dx: np.ndarray, split: SlabSplit
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The real-space window W: the images within ρ_c of each grid Δx as (node index, r_x,
+    r_z, whether it is n = 0), the image n = 0 included where it lies in W."""
     mx = int(math.ceil(split.rho_c / split.Lx)) + 1
     mz = int(math.ceil(split.rho_c / split.Lz)) + 1
     p, lz = np.meshgrid(np.arange(-mx, mx + 1), np.arange(-mz, mz + 1), indexing="ij")
     rx = dx[:, None] + (p.ravel() * split.Lx)[None, :]
     rz = np.broadcast_to((lz.ravel() * split.Lz)[None, :], rx.shape)
+    zero = np.broadcast_to(((p == 0) & (lz == 0)).ravel()[None, :], rx.shape)
     inside = np.hypot(rx, rz) < split.rho_c
     a = np.broadcast_to(np.arange(dx.size)[:, None], rx.shape)
-    return a[inside], rx[inside], rz[inside]
+    return a[inside], rx[inside], rz[inside], zero[inside]
 
 
 def _real_part(dx: np.ndarray, y: np.ndarray, split: SlabSplit) -> np.ndarray:
@@ -187,8 +189,13 @@ def _real_part(dx: np.ndarray, y: np.ndarray, split: SlabSplit) -> np.ndarray:
     kq, wq = _hankel_rule(split.k_filter, split.rho_c)
     gq = _hankel_nodes(y, H, kq, wq * split.chi(kq))  # (nodes, 5, pairs)
     npair = gq.shape[2]
-    out = _images_b(dx, y, H, split.Lx, split.Lz, split.rho_c)
-    a_idx, rx, rz = _images(dx, split)
+    a_idx, rx, rz, zero = _images(dx, split)
+    # + B of every image in W but n = 0; − B(Δx) where n = 0 lies outside W
+    out_w = np.setdiff1d(np.arange(dx.size), a_idx[zero])
+    b_idx = np.concatenate([a_idx[~zero], out_w])
+    out = _blake_at(dx.size, y, H, b_idx, np.concatenate([rx[~zero], dx[out_w]]),
+                    np.concatenate([rz[~zero], np.zeros(out_w.size)]),
+                    np.concatenate([np.ones((~zero).sum()), -np.ones(out_w.size)]))
     # −B^χ of every image in W: Hankel sums, one matrix product per Bessel order
     ga = (gq[:, 0] + gq[:, 1]).reshape(kq.size, npair)
     gd = (gq[:, 0] - gq[:, 1]).reshape(kq.size, npair)
@@ -238,37 +245,27 @@ def _hankel_nodes(y: np.ndarray, H: float, kq: np.ndarray, wchi: np.ndarray) -> 
 
 
 @numba.njit(cache=True)
-def _images_b(dx: np.ndarray, y: np.ndarray, H: float, Lx: float, Lz: float, rho_c: float
-              ) -> np.ndarray:
-    """Σ_{n≠0, n∈W} B(Δx + n), and −B(Δx) where n = 0 lies outside W (n_x, pairs, 5)."""
+def _blake_at(n_nodes: int, y: np.ndarray, H: float, a_idx: np.ndarray, rx: np.ndarray,
+              rz: np.ndarray, sign: np.ndarray) -> np.ndarray:
+    """Σ sign·B(r_x, r_z) into node a_idx for every pair b ≤ c of grid heights
+    (n_nodes, pairs, 5)."""
     n = y.shape[0]
-    npair = n * (n + 1) // 2
-    out = np.zeros((dx.shape[0], npair, 5))
-    mx = int(math.ceil(rho_c / Lx)) + 1
-    mz = int(math.ceil(rho_c / Lz)) + 1
-    for a in range(dx.shape[0]):
-        blk = np.zeros((3, 3))
+    out = np.zeros((n_nodes, n * (n + 1) // 2, 5))
+    blk = np.zeros((3, 3))
+    for e in range(a_idx.shape[0]):
+        a = a_idx[e]
         p = 0
         for b in range(n):
             for c in range(b, n):
                 for u in range(3):
                     for v in range(3):
                         blk[u, v] = 0.0
-                for i in range(-mx, mx + 1):
-                    for l in range(-mz, mz + 1):
-                        r0 = dx[a] + i * Lx
-                        r2 = l * Lz
-                        inside = math.sqrt(r0 * r0 + r2 * r2) < rho_c
-                        if i == 0 and l == 0:
-                            if not inside:
-                                _oseen_blake(r0, r2, y[b], y[c], H, True, -1.0, blk)
-                        elif inside:
-                            _oseen_blake(r0, r2, y[b], y[c], H, True, 1.0, blk)
-                out[a, p, 0] = blk[0, 0]
-                out[a, p, 1] = blk[0, 1]
-                out[a, p, 2] = blk[1, 0]
-                out[a, p, 3] = blk[1, 1]
-                out[a, p, 4] = blk[2, 2]
+                _oseen_blake(rx[e], rz[e], y[b], y[c], H, True, sign[e], blk)
+                out[a, p, 0] += blk[0, 0]
+                out[a, p, 1] += blk[0, 1]
+                out[a, p, 2] += blk[1, 0]
+                out[a, p, 3] += blk[1, 1]
+                out[a, p, 4] += blk[2, 2]
                 p += 1
     return out
 
