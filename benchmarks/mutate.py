@@ -238,6 +238,10 @@ MUTATIONS: tuple[Mutation, ...] = (
              "mean = lo * (H - hi) / (H * A)  # k = 0",
              "mean = 1.003 * lo * (H - hi) / (H * A)  # k = 0",
              "periodic table: the k = 0 mean flow of the grid values x 1.003"),
+    Mutation("mixed_route_residual", "sd/dynamics/solver.py",
+             "r1 = v - M @ g", "r1 = v - 1.003 * (M @ g)",
+             "mixed-precision route: the far-field residual of a mobility 0.3 % too large "
+             "(the refinement converges to the wrong system)"),
     Mutation("integrate_ab2_sign", "sd/dynamics/integrate.py",
              "b0, b1 = 1.0 + 0.5 * h / h_prev, -0.5 * h / h_prev",
              "b0, b1 = 1.0 + 0.5 * h / h_prev, 0.5 * h / h_prev",

@@ -312,6 +312,36 @@ def periodic_plane_cell(ctx: RunContext) -> CaseResult:
                           "force of force- and torque-free bodies is their stresslet sum; "
                           "round-off"))
 
+    # -- large cells: the dense solve in float32 factors refined in float64
+    from sd.dynamics.solver import solve_configuration
+
+    wm = sd.Walls(gap=20.0, speed=1.0, model="plane", length=130.0, depth=8.0)
+    big = sd.random_suspension(walls=wm, aspect_ratio=1, n_spheres=250, seed=11)
+    cb, ab = big.body_centers(), big.body_angles()
+    st_m = solve_configuration(big, cb, ab, True)  # auto: 1500 rows, the mixed route
+    st_i = solve_configuration(big, cb, ab, True, route="inverse")
+    info = st_m.solve_info
+    metrics.append(Metric("250 spheres (1500 rows): auto took the mixed route and its "
+                          "refinement converged (1 = yes)",
+                          float(info["route"] == "mixed" and "fallback" not in info), 1.0, 0.0,
+                          reason="a refinement that stalls (a wrong residual or correction) "
+                          "falls back to float64 silently; this says it did not"))
+    metrics.append(info_metric("mixed route: refinement steps", float(info.get("steps", -1)),
+                               reason="the error contracts by ~κ(M) u₃₂ per step"))
+    rel = max(float(np.abs(getattr(st_m, k) - getattr(st_i, k)).max()
+                    / np.abs(getattr(st_i, k)).max())
+              for k in ("body_velocity", "body_omega", "stresslet"))
+    metrics.append(Metric("mixed route vs the explicit inverse R = M⁻¹ + L (float64): max "
+                          "relative difference", rel, 0.0, 1e-10, absolute=True,
+                          reason="linear algebra, not a validation: the refinement stops at "
+                          "a backward error ≤ √n u₆₄ ≈ 9e-15 of the same equations; the "
+                          "lubricated system's conditioning may amplify both routes' "
+                          "round-off to ~1e-11 (measured 1e-14)"))
+    metrics.append(Metric("mixed route, 250 spheres: wall-force η_r − stresslet η_r",
+                          float(st_m.viscosity - st_m.viscosity_stresslet), 0.0, 1e-10,
+                          absolute=True, reason="reciprocal theorem (exact) on the mixed "
+                          "route's own solution: round-off"))
+
     # -- a 4-chain near one wall (H large, L large) against the BEM table
     from reference.bem import tables as bem_data
 

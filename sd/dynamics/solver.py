@@ -26,7 +26,13 @@ from sd.bodies.stresslet import body_moment
 from sd.bodies.system import System, as_bool
 from sd.boundaries.base import SolveContext
 from sd.dynamics.assembly import add_pair_blocks, pair_locations, position_map, sphere_rows
-from sd.dynamics.linalg import blas_threads, spd_factor_solve, spd_inverse, spd_solve
+from sd.dynamics.linalg import (
+    _mirror_upper,
+    blas_threads,
+    spd_factor_solve,
+    spd_inverse,
+    spd_solve,
+)
 from sd.dynamics.state import State
 from sd.farfield.mobility import BASIS
 
@@ -39,6 +45,10 @@ __all__ = [
     "solve_configuration",
     "sphere_rows",
 ]
+
+
+#: The dense routes of :func:`solve_at` ("auto" picks by cost).
+ROUTES = ("auto", "factor", "schur", "mixed", "inverse")
 
 
 def far_field_mobility(system: System, x: np.ndarray, t: float = 0.0) -> np.ndarray:
@@ -145,6 +155,139 @@ def _schur_route(
     return q, f + f_c
 
 
+#: Schur-route systems from this many active rows on are factored in single precision and
+#: refined in double (:func:`_mixed_schur_route`): the factors cost half the time of
+#: float64 ones (AVX-512 OpenBLAS, n = 3000: potrf, trsm, syrk 2.3–2.8× faster)
+MIXED_MIN_ROWS = 1200
+#: refinement steps before the mixed route gives up and the float64 route solves instead
+MIXED_MAX_STEPS = 12
+
+
+def _spd_inverse32(S: np.ndarray) -> np.ndarray:
+    """Inverse of a float32 SPD matrix whose upper triangle holds it (potrf/potri)."""
+    c, info = sla.lapack.spotrf(S, lower=False, clean=False, overwrite_a=True)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"Schur complement not positive definite (info={info})")
+    inv, info = sla.lapack.spotri(c, lower=False, overwrite_c=True)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"spotri failed (info={info})")
+    _mirror_upper(inv)
+    return inv
+
+
+def _mixed_schur_route(
+    M: np.ndarray,
+    nk: int,
+    P: np.ndarray | sps.csr_matrix,
+    w: np.ndarray,
+    F_ext: np.ndarray,
+    loc: np.ndarray,
+    blocks: np.ndarray | None,
+    f_c: np.ndarray,
+    bt: BodyTerms | None = None,
+    max_steps: int = MIXED_MAX_STEPS,
+) -> tuple[np.ndarray, np.ndarray, dict] | None:
+    """The Schur route (:func:`_schur_route`) with single-precision factors and iterative
+    refinement in double precision (Moler 1967; Langou et al. 2006, LAPACK's dsposv).
+
+    The system solved is the one of every route, written with the far-field forces g:
+
+        M g − P q = w,        Pᵀ (g + L (P q + w) + f_c) + ΔK q = F_ext − Δb,
+
+    (v = P q + w the sphere velocities, f = g + L v + f_c the forces on the fluid).  Its
+    residuals are computed in float64 with M, L and P themselves; each correction solves
+    the same system with M replaced by M̃, the float32 block factorisation
+    (Mee = UᵀU, W = U⁻ᵀ Mek, S̃ = Mkk − WᵀW, S̃⁻¹ explicit), and the body matrix
+    Ã = Pᵀ(S̃⁻¹ + L)P + ΔK factored in float32.  The error contracts by ~κ·u₃₂ per step,
+    so a few steps reach float64 accuracy; the loop stops when the normwise backward error
+    of both block rows is below √n u₆₄ (dsposv's test).  Returns None if it has not after
+    ``max_steps`` steps (or a float32 factor fails): the caller then takes the float64
+    route.  The third value says what was done (``State.solve_info``).
+    """
+    na = M.shape[0]
+    k = P.shape[1]
+    eps = np.finfo(float).eps * math.sqrt(na)
+    M32 = M.astype(np.float32)
+    Mek = M32[nk:, :nk]
+    try:
+        with blas_threads(na):
+            cf_e = sla.cho_factor(M32[nk:, nk:], lower=False, check_finite=False)
+            W = sla.solve_triangular(cf_e[0], Mek, trans="T", lower=False,
+                                     check_finite=False)
+            S = sla.blas.ssyrk(-1.0, W, beta=1.0, c=M32[:nk, :nk], trans=1, lower=0)
+            Sinv = _spd_inverse32(S)
+    except np.linalg.LinAlgError:
+        return None
+    del M32, S
+
+    def m_inv(r: np.ndarray) -> np.ndarray:
+        """M̃⁻¹ r from the float32 blocks (module docstring of _schur_route)."""
+        r32 = r.astype(np.float32)
+        y = sla.solve_triangular(cf_e[0], r32[nk:], trans="T", lower=False,
+                                 check_finite=False)
+        g_k = Sinv @ (r32[:nk] - W.T @ y)
+        g_e = sla.cho_solve(cf_e, r32[nk:] - Mek @ g_k, check_finite=False)
+        return np.concatenate([g_k, g_e]).astype(float)
+
+    L = _lubrication_sparse(loc, blocks, na) if len(loc) else None
+    Rkk = Sinv.astype(float)
+    if L is not None:
+        add_pair_blocks(Rkk, np.where(loc < nk, loc, -1), blocks)
+    Pk = P[:nk]
+    perm = _permutation(Pk)
+    if perm is not None:
+        A = Rkk[np.ix_(perm, perm)]
+    else:
+        A = np.asarray(Pk.T @ np.asarray((Pk.T @ Rkk).T))
+    del Rkk
+    dK, b2 = None, F_ext  # (potrf reads A's upper triangle: no symmetrisation needed)
+    if bt is not None:
+        dK, db = bt.matrix_and_rhs(k)
+        A += dK
+        b2 = F_ext - db
+    try:
+        cf_b = sla.cho_factor(A.astype(np.float32), lower=False, check_finite=False)
+    except np.linalg.LinAlgError:
+        cf_b = sla.cho_factor(A, lower=False, check_finite=False)
+
+    def body_inv(r: np.ndarray) -> np.ndarray:
+        return sla.cho_solve(cf_b, r.astype(cf_b[0].dtype), check_finite=False).astype(float)
+
+    # norms for the backward errors (∞-norms; L's and ΔK's from their entries)
+    # (LAPACK wrappers copy C-ordered arrays: Mᵀ is M's Fortran view, ‖Mᵀ‖₁ = ‖M‖∞)
+    nM = float(sla.lapack.dlange("1", M.T))
+    nP = float(abs(Pk).sum(axis=1).max()) if k else 0.0
+    nL = float(abs(L).sum(axis=1).max()) if L is not None else 0.0
+    nK = float(np.abs(dK).sum(axis=1).max()) if dK is not None and k else 0.0
+    q, g = np.zeros(k), np.zeros(na)
+    be = math.inf
+    for step in range(max_steps + 1):
+        v = np.asarray(P @ q).ravel() + w
+        r1 = v - M @ g
+        f = g + f_c
+        if L is not None:
+            f = f + L @ v
+        r2 = b2 - np.asarray(Pk.T @ f[:nk]).ravel()
+        if dK is not None:
+            r2 -= dK @ q
+        n_g, n_q, n_v = (float(np.abs(a).max()) if a.size else 0.0 for a in (g, q, v))
+        be1 = float(np.abs(r1).max()) / max(nM * n_g + nP * n_q + np.abs(w).max(), 1e-300)
+        be2 = (float(np.abs(r2).max()) if k else 0.0) / max(
+            nP * (n_g + nL * n_v + float(np.abs(f_c).max())) + nK * n_q
+            + (float(np.abs(b2).max()) if k else 0.0), 1e-300)
+        be = max(be1, be2)
+        if be <= eps:
+            return q, f, {"route": "mixed", "steps": step, "backward_error": be}
+        if step == max_steps:
+            break
+        h = m_inv(r1)
+        dq = body_inv(r2 - np.asarray(Pk.T @ h[:nk]).ravel()) if k else np.zeros(0)
+        dv = np.asarray(P @ dq).ravel()
+        q = q + dq
+        g = g + m_inv(r1 + dv)
+    return None
+
+
 def _permutation(P: np.ndarray | sps.spmatrix) -> np.ndarray | None:
     """perm with P[perm[c], c] = 1 the only non-zeros, if the projection P is a permutation
     (every body a free sphere); then Pᵀ R P = R[perm][:, perm], and the products, ~0.5 s
@@ -202,12 +345,13 @@ def solve_configuration(
 
     ``t`` is the time, which places the bodies of prescribed motion (the paper's wall rows)
     or the Lees–Edwards images (sheared box: offset s(t) = (γ̇ t Ly) mod Lx of the image
-    row above).  ``route`` picks the dense algebra ("factor", "schur", "inverse"; "auto"
-    by cost, see :func:`solve_at`); all give the same result to round-off.
+    row above).  ``route`` picks the dense algebra ("factor", "schur", "mixed",
+    "inverse"; "auto" by cost, see :func:`solve_at`); all give the same result to
+    round-off (the mixed route to a backward error of √n u₆₄).
     """
-    if route not in ("auto", "factor", "schur", "inverse"):
+    if route not in ROUTES:
         raise ValueError(
-            f"route must be 'auto', 'factor', 'schur' or 'inverse', got {route!r}"
+            f"route must be one of {', '.join(map(repr, ROUTES))}, got {route!r}"
         )
     # overlapping bodies have no Stokes solution: refuse rather than evaluate the
     # lubrication functions at the floor (raises sd.OverlapError, a ValueError)
@@ -243,7 +387,9 @@ def solve_at(
     P = [Σ; 0] maps body velocities to sphere kinematics, w = [−v∞; −e∞]. Equivalent
     routes, R = M∞⁻¹ + L: with few body dof (3(k+1) < rows) a Cholesky factor of M∞
     and k+1 solves (n³/3 + 2n²k flops), otherwise the Schur complement of the
-    strain block (:func:`_schur_route`); the explicit inverse (n³) is kept as a
+    strain block (:func:`_schur_route`), from ``MIXED_MIN_ROWS`` rows on with float32
+    factors refined in float64 (:func:`_mixed_schur_route`, the float64 route if it
+    stalls; ``State.solve_info`` says which ran); the explicit inverse (n³) is kept as a
     check. The lubrication part L is added as a sparse product or scattered.
 
     The boundary model (:attr:`sd.System.boundary`) supplies the rest: bodies of
@@ -303,10 +449,22 @@ def solve_at(
     else:
         loc, blocks, f_c = np.zeros((0, 22)), None, np.zeros(na)
     if route == "auto":
-        route = "factor" if 3 * (k + 1) < na else "schur"
+        route = "factor" if 3 * (k + 1) < na else (
+            "mixed" if na >= MIXED_MIN_ROWS else "schur")
+    info: dict = {"route": route}
+    schur = _schur_route
+    if route == "mixed":
+        def schur(*args: object) -> tuple[np.ndarray, np.ndarray]:
+            """The mixed-precision route, the float64 one if its refinement stalls."""
+            out = _mixed_schur_route(*args)  # type: ignore[arg-type]
+            if out is None:
+                info.update(route="schur", fallback="mixed route did not converge")
+                return _schur_route(*args)  # type: ignore[arg-type]
+            info.update(out[2])
+            return out[0], out[1]
     if na == 0:  # an empty cell: nothing to solve, the boundary's observables are its own
         q, f = np.zeros(k), np.zeros(0)
-    elif route == "schur" and pres is not None:
+    elif route in ("schur", "mixed") and pres is not None:
         # the prescribed bodies' kinematic rows are known: eliminate them with the strain
         # rows, so the Schur complement is taken on the mobile spheres' rows only (~10 %
         # fewer flops at 300 spheres + 80 wall spheres)
@@ -316,12 +474,12 @@ def solve_at(
         inv = np.empty_like(perm)
         inv[perm] = np.arange(na)
         loc_p = np.where(loc >= 0, inv[np.maximum(loc, 0)], -1) if len(loc) else loc
-        q, f_p = _schur_route(M[np.ix_(perm, perm)], keep.size, P[perm], w[perm], F_ext,
-                              loc_p, blocks, f_c[perm], bt)
+        q, f_p = schur(M[np.ix_(perm, perm)], keep.size, P[perm], w[perm], F_ext,
+                       loc_p, blocks, f_c[perm], bt)
         f = np.empty(na)
         f[perm] = f_p
-    elif route == "schur":
-        q, f = _schur_route(M, nk, P, w, F_ext, loc, blocks, f_c, bt)
+    elif route in ("schur", "mixed"):
+        q, f = schur(M, nk, P, w, F_ext, loc, blocks, f_c, bt)
     else:
         if route == "factor":
             rhs_mat = np.column_stack([P if small else P.toarray(), w])
@@ -385,6 +543,7 @@ def solve_at(
         body_stresslet=body_s,
         sphere_force=hydro_f.copy(),
         sphere_torque=hydro_t.copy(),
+        solve_info=info,
     )
     # the bodies' particle stress Σ_b [S_b − x_b F_b^P]_xy (stresslets with the force
     # dipole of a fiber's spheres, and the repulsion's), for the models' stress theorems

@@ -59,3 +59,7 @@ class State:
     sphere_force: np.ndarray | None = None
     #: hydrodynamic torque T_z the fluid exerts on each mobile sphere (N,)
     sphere_torque: np.ndarray | None = None
+    #: how the dense system was solved: {"route": "factor" | "schur" | "mixed" | "inverse"},
+    #: for the mixed-precision route also its refinement "steps" and final
+    #: "backward_error", and "fallback" when it stalled and the float64 route solved
+    solve_info: dict | None = None

@@ -75,12 +75,27 @@ def _project(E: np.ndarray, basis: np.ndarray, out: np.ndarray) -> None:
         out[m] = s
 
 
+#: floats of work space :func:`_pair_block_into` needs (e, E, v, t × e, S·e)
+PAIR_SCRATCH = 23
+
+
 @numba.njit(cache=True)
 def _pair_block(r: np.ndarray, basis: np.ndarray, out: np.ndarray) -> None:
     """Fill the 11×11 block M_αβ for r = x_α − x_β (rows U,Ω,E; cols F,T,S)."""
+    _pair_block_into(r, basis, out, np.empty(PAIR_SCRATCH))
+
+
+@numba.njit(cache=True)
+def _pair_block_into(r: np.ndarray, basis: np.ndarray, out: np.ndarray,
+                     scratch: np.ndarray) -> None:
+    """:func:`_pair_block` with its small work arrays in ``scratch`` (PAIR_SCRATCH floats): the
+    pair loops call it once per pair, and a heap allocation per pair cost more than the
+    block itself (1 µs against ~0.3 µs)."""
     R2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2]
     R = math.sqrt(R2)
-    e = r / R
+    e = scratch[0:3]
+    for k in range(3):
+        e[k] = r[k] / R
     pi = math.pi
     a_perp = (1.0 / R + 2.0 / (3.0 * R * R2)) / (8.0 * pi)
     a_par = (2.0 / R - 4.0 / (3.0 * R * R2)) / (8.0 * pi)
@@ -114,8 +129,8 @@ def _pair_block(r: np.ndarray, basis: np.ndarray, out: np.ndarray) -> None:
     for i in range(3):
         for j in range(3):
             out[i, 3 + j] = out[3 + i, j]
-    E = np.empty((3, 3))
-    v = np.empty(5)
+    E = scratch[3:12].reshape((3, 3))
+    v = scratch[12:17]
     # E(F) and US = -E(F)^T
     for k in range(3):
         ek = e[k]
@@ -131,7 +146,8 @@ def _pair_block(r: np.ndarray, basis: np.ndarray, out: np.ndarray) -> None:
             out[k, 6 + m] = -v[m]
     # E(T) and ΩS = E(T)^T;  T×e for T = unit k
     for k in range(3):
-        txe = np.zeros(3)
+        txe = scratch[17:20]
+        txe[k] = 0.0
         k1 = (k + 1) % 3
         k2 = (k + 2) % 3
         # (t × e)_i = ε_ijl t_j e_l with t = unit k: nonzero i = k2 (+e[k1]) and i = k1 (−e[k2])
@@ -145,7 +161,7 @@ def _pair_block(r: np.ndarray, basis: np.ndarray, out: np.ndarray) -> None:
             out[6 + m, 3 + k] = v[m]
             out[3 + k, 6 + m] = v[m]
     # E(S)
-    Se = np.empty(3)
+    Se = scratch[20:23]
     for n in range(5):
         for i in range(3):
             s = 0.0
@@ -209,6 +225,7 @@ def _make_grand_mobility(parallel: bool):  # one kernel source, serial and threa
         for a in rng(n):
             blk = np.empty((11, 11))
             r = np.empty(3)
+            scratch = np.empty(PAIR_SCRATCH)
             _self_block(blk)
             _scatter(M, blk, a, a, n, where)
             for b in range(n):
@@ -216,7 +233,7 @@ def _make_grand_mobility(parallel: bool):  # one kernel source, serial and threa
                     continue
                 for k in range(3):
                     r[k] = x[a, k] - x[b, k]
-                _pair_block(r, basis, blk)
+                _pair_block_into(r, basis, blk, scratch)
                 # each iteration owns the rows of sphere a: no write conflicts
                 _scatter(M, blk, a, b, n, where)
         return M

@@ -13,7 +13,7 @@ import numpy as np
 
 from sd.farfield.blake import _scatter as _scatter_blake
 from sd.farfield.blake import _wall_block
-from sd.farfield.mobility import _pair_block, _self_block
+from sd.farfield.mobility import PAIR_SCRATCH, _pair_block_into, _self_block
 
 __all__: list[str] = []
 
@@ -442,6 +442,7 @@ def _rpb_kernel(x: np.ndarray, H: float, Lx: float, Lz: float, basis: np.ndarray
         blk = np.empty((11, 11))
         wb = np.empty((11, 11))
         work = np.empty((3, 11, 11))
+        scratch = np.empty(PAIR_SCRATCH)
         r = np.empty(3)
         xa = np.empty(3)
         xb = np.empty(3)
@@ -454,7 +455,7 @@ def _rpb_kernel(x: np.ndarray, H: float, Lx: float, Lz: float, basis: np.ndarray
             if b == a:
                 _self_block(blk)
             else:
-                _pair_block(r, basis, blk)
+                _pair_block_into(r, basis, blk, scratch)
             # lower plane y = 0 (frame as is), upper plane y = H (reflected, parities)
             for wall in range(2):
                 for k in range(3):

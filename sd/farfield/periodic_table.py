@@ -287,60 +287,111 @@ def _stencil(t: float, n: int, p: int, w: np.ndarray) -> int:
     return s
 
 
-@numba.njit(cache=True, parallel=True, fastmath=True)
-def _table_eval(x: np.ndarray, Lx: float, values: np.ndarray, x0: float, hx: float,
-                hy: float, p: int) -> np.ndarray:
-    """Q (3n × 3n) of a monolayer from the table (module docstring); ``values`` flattened
-    to (n_x, n_y, 5 n_y).
+#: Width, in grid steps, of the |Δx| windows the evaluation walks the table in: with the
+#: stencil, (16 + 8) Δx rows × 8 y rows of the table (~0.6 MB) stay in cache while every
+#: pair of a y group in the window reads them (:func:`_table_eval`)
+WINDOW_STEPS = 16
 
-    Per pair, the (p + 1)² rows of the Δx and y_i stencils are summed as contiguous runs
-    of 5(p + 1) values (the y_j stencil's nodes, five components each: SIMD), and the y_j
-    weights applied last.  ``fastmath`` only reorders these sums.
+
+@numba.njit(cache=True)
+def _ranges(xs: np.ndarray, lo: float, hi: float, Lx: float, out: np.ndarray) -> int:
+    """Index ranges of the sorted positions ``xs`` (in [0, L_x)) inside [lo, hi] on the
+    circle of length L_x (hi − lo < L_x): writes (start, stop) pairs to out, returns how
+    many (1 or 2)."""
+    a = lo - Lx * math.floor(lo / Lx)
+    b = a + (hi - lo)
+    if b <= Lx:
+        out[0, 0] = np.searchsorted(xs, a)
+        out[0, 1] = np.searchsorted(xs, b, side="right")
+        return 1
+    out[0, 0] = np.searchsorted(xs, a)
+    out[0, 1] = xs.shape[0]
+    out[1, 0] = 0
+    out[1, 1] = np.searchsorted(xs, b - Lx, side="right")
+    return 2
+
+
+@numba.njit(cache=True, parallel=True, fastmath=True)
+def _table_eval(x: np.ndarray, xs: np.ndarray, Lx: float, values: np.ndarray, x0: float,
+                hx: float, hy: float, p: int, window: int) -> np.ndarray:
+    """Q (3n × 3n) of a monolayer from the table (module docstring); ``values`` flattened
+    to (n_x, n_y, 5 n_y); ``x`` sorted by ``xs``, its x wrapped into [0, L_x).
+
+    The pairs i ≤ j are visited by groups of rows i with the same y stencil, and within a
+    group by windows of |Δx| (``window`` grid steps): the table rows a group's pairs in one
+    window read then stay in cache (the pairs in order of x read the whole table once per
+    row i, ~7 GB at 1000 spheres, and were memory-bound).  Per pair, the (p + 1)² rows of
+    the Δx and y_i stencils are summed as contiguous runs of 5(p + 1) values (the y_j
+    stencil's nodes, five components each: SIMD), and the y_j weights applied last.
+    ``fastmath`` only reorders these sums; each pair's value does not depend on the order
+    the pairs are visited in.
     """
     n = x.shape[0]
     nx, ny = values.shape[0], values.shape[1]
     out = np.zeros((3 * n, 3 * n))
     L = 5 * (p + 1)
-    # the y stencil of every sphere (first node, weights)
+    # the y stencil of every sphere (first node, weights), and the rows grouped by it
     sy = np.empty(n, dtype=np.int64)
     wy = np.empty((n, p + 1))
     for i in range(n):
         sy[i] = _stencil(x[i, 1] / hy, ny, p, wy[i])
-    for t in numba.prange(2 * ((n + 1) // 2)):
-        i = _row(t, n)
-        if i < 0:
-            continue
+    rows = np.argsort(sy, kind="mergesort")
+    starts = [0]
+    for t in range(1, n):
+        if sy[rows[t]] != sy[rows[t - 1]]:
+            starts.append(t)
+    starts.append(n)
+    width = window * hx
+    n_win = int(math.ceil(0.5 * Lx / width)) + 1
+    pad = 1e-9 * Lx + 1e-12
+    for g in numba.prange(len(starts) - 1):
         wx = np.empty(p + 1)
         acc = np.empty(L)
         r = np.empty(5)
         blk = np.zeros((3, 3))
-        si = sy[i]
-        for j in range(i, n):
-            d = x[i, 0] - x[j, 0]
-            d -= Lx * round(d / Lx)
-            # xy, yx odd in Δx (and exactly 0 at Δx = 0: x → −x)
-            sg = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else 0.0)
-            sx = _stencil((abs(d) - x0) / hx, nx, p, wx)
-            c0 = 5 * sy[j]
-            acc[:] = 0.0
-            for a in range(p + 1):
-                for b in range(p + 1):
-                    wab = wx[a] * wy[i, b]
-                    run = values[sx + a, si + b, c0:c0 + L]
-                    for m in range(L):
-                        acc[m] += wab * run[m]
-            r[:] = 0.0
-            for e in range(p + 1):
-                for c in range(5):
-                    r[c] += wy[j, e] * acc[5 * e + c]
-            blk[0, 0] = r[0]
-            blk[0, 1] = sg * r[1]
-            blk[1, 0] = sg * r[2]
-            blk[1, 1] = r[3]
-            blk[2, 2] = r[4]
-            for u in range(3):
-                for v in range(3):
-                    out[3 * i + u, 3 * j + v] = blk[u, v]
+        rng = np.empty((2, 2), dtype=np.int64)
+        for w in range(n_win):
+            lo = w * width
+            hi = (w + 1) * width if w < n_win - 1 else np.inf
+            span = min(hi, 0.5 * Lx) + pad
+            for t in range(starts[g], starts[g + 1]):
+                i = rows[t]
+                si = sy[i]
+                for side in range(2):  # x_j left of x_i, then right of it
+                    if side == 0:
+                        nr = _ranges(xs, xs[i] - span, xs[i] - lo + pad, Lx, rng)
+                    else:
+                        nr = _ranges(xs, xs[i] + lo - pad, xs[i] + span, Lx, rng)
+                    for q in range(nr):
+                        for j in range(max(rng[q, 0], i), rng[q, 1]):
+                            d = x[i, 0] - x[j, 0]
+                            d -= Lx * round(d / Lx)
+                            ad = abs(d)
+                            if ad < lo or ad >= hi:  # another window's pair
+                                continue
+                            # xy, yx odd in Δx (and exactly 0 at Δx = 0: x → −x)
+                            sg = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else 0.0)
+                            sx = _stencil((ad - x0) / hx, nx, p, wx)
+                            c0 = 5 * sy[j]
+                            acc[:] = 0.0
+                            for a in range(p + 1):
+                                for b in range(p + 1):
+                                    wab = wx[a] * wy[i, b]
+                                    run = values[sx + a, si + b, c0:c0 + L]
+                                    for m in range(L):
+                                        acc[m] += wab * run[m]
+                            r[:] = 0.0
+                            for e in range(p + 1):
+                                for c in range(5):
+                                    r[c] += wy[j, e] * acc[5 * e + c]
+                            blk[0, 0] = r[0]
+                            blk[0, 1] = sg * r[1]
+                            blk[1, 0] = sg * r[2]
+                            blk[1, 1] = r[3]
+                            blk[2, 2] = r[4]
+                            for u in range(3):
+                                for v in range(3):
+                                    out[3 * i + u, 3 * j + v] = blk[u, v]
     _mirror_blocks(out)
     return out
 
@@ -365,9 +416,12 @@ def table_remainder(x: np.ndarray, table: MonolayerTable) -> np.ndarray:
         raise ValueError("every centre must lie strictly between the planes 0 < y < H")
     v = table.values
     flat = v.reshape(v.shape[0], v.shape[1], v.shape[2] * v.shape[3])
-    # spheres in order of x: a row's pairs then walk the table in order of Δx (cache)
-    order = np.argsort(x[:, 0], kind="stable")
-    Qs = _table_eval(x[order], sp.Lx, flat, table.x0, table.hx, table.hy, table.degree)
+    # spheres in order of x in [0, L_x): a window's pairs j are index ranges
+    xw = x[:, 0] - sp.Lx * np.floor(x[:, 0] / sp.Lx)
+    xw[xw >= sp.Lx] = 0.0  # −1e-17 + L_x rounds to L_x
+    order = np.argsort(xw, kind="stable")
+    Qs = _table_eval(x[order], xw[order], sp.Lx, flat, table.x0, table.hx, table.hy,
+                     table.degree, WINDOW_STEPS)
     inv = np.empty(3 * order.size, dtype=np.int64)
     inv[(3 * order[:, None] + np.arange(3)).ravel()] = np.arange(3 * order.size)
     return Qs[np.ix_(inv, inv)]
