@@ -46,7 +46,6 @@ from sd.farfield.periodic_slab_kernels import (
     _blake_frame,
     _fourier_modes,
     _oseen_blake,
-    _row,
 )
 from sd.farfield.periodic_split import SlabSplit, _hankel_rule, _residual_plan
 
