@@ -129,6 +129,25 @@ def _sphere(walls: Any, y: float, force: tuple[float, float] = (0.0, 0.0)) -> sd
     return sd.solve(sd.System(spheres=[sd.Sphere((0.0, y), force=force)], walls=walls))
 
 
+def _sphere_near_wall(H: float, h: float, wall: str) -> dict[str, float]:
+    """λ, U_F, U_shear, Ω_shear (as :func:`benchmarks.cases.plane.exact_sphere_plane`) of
+    one sphere at distance h from the lower or the upper plane of a periodic cell
+    H = L_x = L_z; the upper wall's by the mirror y → H − y (x → −x keeps the shear: the
+    normal force and velocity change sign, U relative to the nearer wall)."""
+    quiet = sd.Walls(gap=H, speed=0.0, model="plane", length=H, depth=H)
+    shear = sd.Walls(gap=H, speed=0.5 * H, model="plane", length=H, depth=H)  # γ̇ = 1
+    up = wall == "upper"
+    y, s = (H - h, -1.0) if up else (h, 1.0)
+    st_n = _sphere(quiet, y, (0.0, -s))
+    st_p = _sphere(quiet, y, (1.0, 0.0))
+    st_s = _sphere(shear, y)
+    u_wall = 0.5 * H if up else -0.5 * H
+    return {"lambda": 1.0 / (6 * math.pi * -s * float(st_n.sphere_velocity[0, 1])),
+            "U_F": float(st_p.sphere_velocity[0, 0]),
+            "U_shear": s * (float(st_s.sphere_velocity[0, 0]) - u_wall) / h,
+            "Omega_shear": float(st_s.sphere_omega[0])}
+
+
 def _dense_configs(rng: np.random.Generator, n_cfg: int) -> list[sd.System]:
     """Random dense spheres and fibers (φ = 0.25–0.35) in a small periodic plane cell."""
     out = []
@@ -210,6 +229,35 @@ def periodic_plane_cell(ctx: RunContext) -> CaseResult:
                 "(a/l)⁵, its λ³… coefficients transcribed from Happel & Brenner)"))
     data["one_sphere"] = rows1
     ctx.progress("one sphere done")
+
+    # -- one sphere near either wall (H = L_x = L_z = 1000) against the exact bispherical
+    #    sphere-plane solutions, at the heights where the exact table acts fully
+    from benchmarks.cases.plane import HEIGHTS, exact_sphere_plane
+    from sd.boundaries.planes import PLANE_INNER
+
+    Hs = 1000.0
+    worst: dict[tuple[str, str], float] = {}
+    rows_b = []
+    for h in HEIGHTS:
+        if h - 1.0 > PLANE_INNER:
+            continue
+        ex = exact_sphere_plane(h)
+        for wall in ("lower", "upper"):
+            got = _sphere_near_wall(Hs, h, wall)
+            for key, val in got.items():
+                e = abs(val / ex[key] - 1.0)
+                worst[(wall, key)] = max(worst.get((wall, key), 0.0), e)
+            rows_b.append({"h": h, "wall": wall, "periodic": got, "exact": ex})
+    for (wall, key), e in worst.items():
+        metrics.append(Metric(
+            f"one sphere near the {wall} wall (H = L = 1000, δ ≤ {PLANE_INNER:g}): max |{key} "
+            "/ bispherical − 1|", e, 0.0, 1e-5, absolute=True,
+            reason="issue 19: ≤ 1e-5 against the exact sphere-plane solutions (reference."
+            "bispherical); the sphere-plane table is built to ≤ 1e-6, the far plane sees "
+            "the near wall's screened Stokeslet (a force dipole, reflected back as O(h a/H²) "
+            "≈ 1e-6) and the images at L = 1000 less; measured ≤ 1.5e-6"))
+    data["one_sphere_bispherical"] = rows_b
+    ctx.progress("bispherical rows done")
 
     # -- periodicity against the direct image sum (dense and sparse cells)
     rows2 = []
