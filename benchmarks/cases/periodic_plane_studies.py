@@ -136,24 +136,45 @@ WALL_ARS = (2, 4, 8)
     "periodic_wall_study",
     suite="standard",
     solver="sd, one lubricated fiber between smooth no-slip planes periodic in x and z "
-    "(H = 40, L_x = 80, L_z = 8: the paper's cell with correct walls), RK4, one period",
+    "(H = 40, L_x = 80, L_z = 8: the paper's cell with correct walls) and, beside it, "
+    "between the paper's row walls (H = 40, default L_z and fluid layer), RK4, one period",
     reference="unbounded SD period far from the walls (consistency); Jeffery + "
     "Harris-Pitman (paper eq 11) and the paper's claims (information)",
-    description="Figs 3-8a analogues in the periodic no-slip cell: period against L/2l for "
-    "a_r = 2, 4, 8, pole vaulting, η_r; the paper's claims decided on them.",
+    description="Figs 3-8a analogues in the periodic no-slip cell beside the paper's row "
+    "cell: period against L/2l for a_r = 2, 4, 8, pole vaulting, η_r; the paper's claims "
+    "decided on them.",
 )
 def periodic_wall_study(ctx: RunContext) -> CaseResult:
     """a_r = 2, 4, 8 at the paper's seven centroid positions, one period after the first
-    half turn (``benchmarks.cases.wall_study.run_fiber`` with ``model="periodic"``)."""
+    half turn (``benchmarks.cases.wall_study.run_fiber`` with ``model="periodic"``), and the
+    same runs in the row cell (``model="spheres"``)."""
     import os
 
     from benchmarks.cases.wall_claims import evaluate
     from benchmarks.cases.wall_study import POSITIONS, run_many
 
-    jobs = [(a, p, 0.1, 2.0, 1.0, "periodic") for a in WALL_ARS for p in POSITIONS]
+    # both cells, each distinct run once: positions capped at mid-gap coincide for long
+    # fibers (a_r = 4: L/2l = 2.5, 5; a_r = 8: 1.667, 2.5, 5)
+    wanted = [(m, a, p) for m in ("periodic", "spheres") for a in WALL_ARS for p in POSITIONS]
+    jobs, job_of = [], {}
+    for m, a, p in wanted:
+        key = (m, a, min(p * 2.0 * a, 20.0))
+        if key not in job_of:
+            job_of[key] = len(jobs)
+            jobs.append((a, p, 0.1, 2.0, 1.0, m))
     workers = min(2, os.cpu_count() or 1)
-    ctx.progress(f"{len(jobs)} runs on {workers} worker(s)")
-    rows = run_many(jobs, workers)
+    ctx.progress(f"{len(jobs)} runs ({len(wanted)} positions, two cells) on {workers} "
+                 "worker(s)")
+    done = run_many(jobs, workers)
+
+    def run_at(m: str, a: int, p: float) -> dict[str, Any]:
+        r = dict(done[job_of[(m, a, min(p * 2.0 * a, 20.0))]])
+        r["L2l"] = p
+        r["trace"] = dict(r["trace"])  # a coinciding position's run is shared
+        return r
+
+    rows = [run_at("periodic", a, p) for a in WALL_ARS for p in POSITIONS]
+    rows_cell = [run_at("spheres", a, p) for a in WALL_ARS for p in POSITIONS]
     metrics: list[Metric] = []
     for r in rows:
         tr = r["trace"]  # kept for the centroid figure, every second sample
@@ -176,6 +197,20 @@ def periodic_wall_study(ctx: RunContext) -> CaseResult:
         metrics.append(info_metric(f"{tag}: period-mean η_r", r["eta_mean"], 1.0,
                                    reason="information (paper Fig 8a), one fiber per "
                                    "L_x L_z = 80 × 8"))
+    # the paper's row cell beside it: the same fibers, positions and period window
+    for r, q in zip(rows, rows_cell):
+        tag = f"a_r={r['a_r']} L/2l={r['L2l']:g}"
+        far = q["L2l_actual"] >= 2.5
+        metrics.append(Metric(
+            f"{tag}: row cell T·γ̇_cell/T_unbounded", q["T_over_unbounded"], 1.0,
+            0.02 if far else None, kind="consistency" if far else "value",
+            reason="consistency check (sd against sd), as in wall_study: far from the row "
+            "walls the fiber turns as in unbounded shear at the cell's measured shear rate "
+            "(2 %)" if far else "information: the row walls' effect on the period"))
+        metrics.append(info_metric(f"{tag}: rows/periodic period",
+                                   q["T_over_unbounded"] / r["T_over_unbounded"], 1.0,
+                                   reason="the paper's row walls against the periodic no-slip "
+                                   "planes, each at its own cell shear rate"))
     claims = [{"claim_id": cid, "cell": "periodic planes", "a_r": a, "found": found,
                "detail": detail} for cid, a, found, detail in evaluate(rows, "periodic planes")]
     for c in claims:
@@ -187,10 +222,16 @@ def periodic_wall_study(ctx: RunContext) -> CaseResult:
     table = [{"a_r": r["a_r"], "L2l": r["L2l"], "L2l_actual": r["L2l_actual"],
               "T_over_unbounded": r["T_over_unbounded"], "T_over_jhp": r["T_over_jhp"],
               "amplitude": r["amplitude"], "eta_mean": r["eta_mean"],
-              "eta_angle": r["eta_angle"]} for r in rows]
+              "eta_angle": r["eta_angle"],
+              "T_rows_over_unbounded": q["T_over_unbounded"], "T_rows_over_jhp": q["T_over_jhp"],
+              "amplitude_rows": q["amplitude"], "eta_mean_rows": q["eta_mean"],
+              "gamma_cell_ratio_rows": q["gamma_cell_ratio"]}
+             for r, q in zip(rows, rows_cell)]
+    for q in rows_cell:  # the row cell's traces are not plotted: keep the reductions only
+        q.pop("trace", None)
     return CaseResult(
         metrics=metrics,
         params={"gap": 40.0, "Lx": 80.0, "Lz": 8.0, "a_r": list(WALL_ARS),
                 "positions": list(POSITIONS), "dt_gamma": 0.1, "periods": 1.0},
-        data={"runs": rows, "table": table, "claims": claims},
+        data={"runs": rows, "rows_cell_runs": rows_cell, "table": table, "claims": claims},
     )
