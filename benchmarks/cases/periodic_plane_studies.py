@@ -198,7 +198,7 @@ def periodic_wall_study(ctx: RunContext) -> CaseResult:
                                    reason="information (paper Fig 8a), one fiber per "
                                    "L_x L_z = 80 × 8"))
     # the paper's row cell beside it: the same fibers, positions and period window
-    for r, q in zip(rows, rows_cell):
+    for r, q in zip(rows, rows_cell, strict=True):
         tag = f"a_r={r['a_r']} L/2l={r['L2l']:g}"
         far = q["L2l_actual"] >= 2.5
         metrics.append(Metric(
@@ -226,7 +226,7 @@ def periodic_wall_study(ctx: RunContext) -> CaseResult:
               "T_rows_over_unbounded": q["T_over_unbounded"], "T_rows_over_jhp": q["T_over_jhp"],
               "amplitude_rows": q["amplitude"], "eta_mean_rows": q["eta_mean"],
               "gamma_cell_ratio_rows": q["gamma_cell_ratio"]}
-             for r, q in zip(rows, rows_cell)]
+             for r, q in zip(rows, rows_cell, strict=True)]
     for q in rows_cell:  # the row cell's traces are not plotted: keep the reductions only
         q.pop("trace", None)
     return CaseResult(
