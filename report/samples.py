@@ -171,7 +171,9 @@ def _periodic_wall_study() -> dict[str, Any]:
     pos = (0.625, 0.75, 1.0, 2.5, 5.0)
     tab = [{"a_r": a, "L2l": p, "L2l_actual": min(p, 10.0 / a), "T_over_unbounded":
             1 + 0.05 / p, "T_over_jhp": 1.02 + 0.05 / p, "amplitude": 0.2 / p,
-            "eta_mean": 1.001, "eta_angle": 45.0} for a in (2, 4, 8) for p in pos]
+            "eta_mean": 1.001, "eta_angle": 45.0, "T_rows_over_unbounded": 1 + 0.03 / p,
+            "T_rows_over_jhp": 1.0, "amplitude_rows": 0.25 / p, "eta_mean_rows": 1.002,
+            "gamma_cell_ratio_rows": 0.91} for a in (2, 4, 8) for p in pos]
     t = np.linspace(0, 30, 40)
     runs = [{"a_r": a, "L2l": p, "trace": {"t": t.tolist(), "y": (2 * a * p + 0.1 * np.sin(
         t / 5)).tolist()}} for a in (2, 4, 8) for p in pos]

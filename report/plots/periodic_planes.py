@@ -163,8 +163,10 @@ def speed_text(case: dict[str, Any]) -> str:
     if len(n) > 1:
         p = float(np.polyfit(np.log(n), np.log(t), 1)[0])
         lines += ["", f"Cost exponent over N = {n[0]} … {n[-1]}: {p:.2f} (far field ∝ N², "
-                  "the dense Schur-complement solve ∝ N³: at N = 1000 its five LAPACK "
-                  "calls on 6000 rows take ~2 s of the total)."]
+                  "the dense Schur-complement solve ∝ N³; from 1200 rows the Schur factors "
+                  "are float32 and the solution is refined in float64 to a backward error "
+                  "≤ √n u₆₄, `State.solve_info`: at N = 1000 that solve takes ~1 s of the "
+                  "total instead of ~2.3 s)."]
     return "\n".join(lines)
 
 
@@ -175,10 +177,14 @@ def wall_study_periodic(case: dict[str, Any], outdir: Path) -> list[tuple[str, s
     tab = case["data"]["table"]
     fig, axes = panels(2, 1, width=11.0, height=4.2)
     ax = axes[0][0]
-    for a in sorted({r["a_r"] for r in tab}):
+    for i, a in enumerate(sorted({r["a_r"] for r in tab})):
         rr = sorted((r for r in tab if r["a_r"] == a), key=lambda r: r["L2l"])
-        ax.plot([r["L2l_actual"] for r in rr], [r["T_over_unbounded"] for r in rr], "o-",
-                ms=4, label=f"a_r = {a}")
+        line, = ax.plot([r["L2l_actual"] for r in rr], [r["T_over_unbounded"] for r in rr],
+                        "o-", ms=4, label=f"a_r = {a}, periodic planes")
+        if "T_rows_over_unbounded" in rr[0]:
+            ax.plot([r["L2l_actual"] for r in rr], [r["T_rows_over_unbounded"] for r in rr],
+                    "s--", ms=3, color=line.get_color(), lw=0.9,
+                    label=f"a_r = {a}, paper's rows")
     ax.axhline(1.0, color="0.5", lw=0.8, ls=":")
     ax.set_xscale("log")
     ax.set_xlabel("L/2l (centroid height / fiber length) [–]")
@@ -198,26 +204,55 @@ def wall_study_periodic(case: dict[str, Any], outdir: Path) -> list[tuple[str, s
     legend(ax, fontsize=7)
     return [(save_figure(fig, outdir, "periodic_wall_study.png"),
              "One fiber between smooth no-slip planes periodic in x and z (H = 40, "
-             "80 × 8). Left: period relative to unbounded shear against the centroid's "
-             "distance from the lower plane, a_r = 2, 4, 8 (L/2l = 5 is capped at "
-             "mid-gap). Right: centroid height against strain at L/2l = 0.75.")]
+             "80 × 8; solid) and between the paper's row walls (dashed, each at its cell's "
+             "measured shear rate). Left: period relative to unbounded shear against the "
+             "centroid's distance from the lower wall, a_r = 2, 4, 8 (L/2l = 5 is capped at "
+             "mid-gap). Right: centroid height against strain at L/2l = 0.75, periodic "
+             "planes.")]
 
 
 @section_text_for("periodic_wall_study")
 def wall_study_periodic_text(case: dict[str, Any]) -> str:
     """The period, pole-vault amplitude and η_r table, and the claims decided on it."""
     tab = case["data"]["table"]
-    lines = ["**The wall study between periodic no-slip planes** (one period after the "
-             "first half turn; T against unbounded SD at γ̇ = 2U/H, the walls do not slip).",
-             "", "| a_r | L/2l | T γ̇/T_unb | T/T_JHP | pole-vault amplitude [a] | η_r |",
-             "|---|---|---|---|---|---|"]
+    rows_cell = "T_rows_over_unbounded" in tab[0]
+    lines = ["**The wall study between periodic no-slip planes, beside the paper's row "
+             "walls** (one period after the first half turn; periodic planes: T against "
+             "unbounded SD at γ̇ = 2U/H, the walls do not slip; rows: at the cell's measured "
+             "shear rate γ̇_cell, the rows slip).", ""]
+    if rows_cell:
+        lines += ["| a_r | L/2l | T γ̇/T_unb periodic planes | T γ̇_cell/T_unb rows | "
+                  "rows/periodic | T/T_JHP periodic | amplitude [a] periodic | amplitude "
+                  "[a] rows | η_r periodic | η_r rows |",
+                  "|---|---|---|---|---|---|---|---|---|---|"]
+    else:
+        lines += ["| a_r | L/2l | T γ̇/T_unb | T/T_JHP | pole-vault amplitude [a] | η_r |",
+                  "|---|---|---|---|---|---|"]
     def pos(r: dict[str, Any]) -> str:  # nominal, and where capped at mid-gap the actual
         capped = abs(r["L2l_actual"] - r["L2l"]) > 1e-9
         return f"{r['L2l']:g}" + (f" (mid-gap: {r['L2l_actual']:.3g})" if capped else "")
 
-    lines += [f"| {r['a_r']} | {pos(r)} | {r['T_over_unbounded']:.4f} | "
-              f"{r['T_over_jhp']:.4f} | {r['amplitude']:.3f} | {r['eta_mean']:.5f} |"
-              for r in sorted(tab, key=lambda r: (r["a_r"], r["L2l"]))]
+    for r in sorted(tab, key=lambda r: (r["a_r"], r["L2l"])):
+        if rows_cell:
+            lines.append(
+                f"| {r['a_r']} | {pos(r)} | {r['T_over_unbounded']:.4f} | "
+                f"{r['T_rows_over_unbounded']:.4f} | "
+                f"{r['T_rows_over_unbounded'] / r['T_over_unbounded']:.4f} | "
+                f"{r['T_over_jhp']:.4f} | {r['amplitude']:.3f} | {r['amplitude_rows']:.3f} | "
+                f"{r['eta_mean']:.5f} | {r['eta_mean_rows']:.5f} |")
+        else:
+            lines.append(f"| {r['a_r']} | {pos(r)} | {r['T_over_unbounded']:.4f} | "
+                         f"{r['T_over_jhp']:.4f} | {r['amplitude']:.3f} | "
+                         f"{r['eta_mean']:.5f} |")
+    if rows_cell:
+        near = [r for r in tab if abs(r["L2l"] - 0.625) < 1e-9]
+        lines += ["", "Nearest the wall (L/2l = 0.625) the row cell's period relative to the "
+                  "periodic planes' is " + ", ".join(
+                      f"{r['T_rows_over_unbounded'] / r['T_over_unbounded']:.3f} (a_r = "
+                      f"{r['a_r']})" for r in sorted(near, key=lambda r: r["a_r"]))
+                  + ": the rows' slip and their missing exact plane correction, at each "
+                  "cell's own shear rate (the η_r columns differ also because the row "
+                  "walls feel the fluid layer below them, see the wall-force dilution)."]
     longest = max(tab, key=lambda r: (r["a_r"], r["L2l_actual"]))
     lines += ["", f"The cell's z-images act on long fibers: at L_z = 8 an a_r = "
               f"{longest['a_r']} fiber (length {2 * longest['a_r']}) at L/2l = "
