@@ -65,9 +65,23 @@ def vec_to_sym(v: np.ndarray) -> np.ndarray:
     return np.einsum("mij,...m->...ij", BASIS, v)
 
 
+#: Rows/columns of an 11 × 11 pair block outside the monolayer's in-plane set (U_z, Ω_x,
+#: Ω_y, b4, b5; sd.bodies.rigid.MONOLAYER_*): what ``mono=True`` leaves out
+MONO_SKIPPED = (2, 3, 4, 9, 10)
+
+
+def needs_only_monolayer(components: np.ndarray, n: int) -> bool:
+    """True if the grand-layout ``components`` of n spheres hold none of MONO_SKIPPED."""
+    c = np.asarray(components)
+    local = np.where(c < 3 * n, c % 3, np.where(c < 6 * n, 3 + (c - 3 * n) % 3,
+                                               6 + (c - 6 * n) % 5))
+    return not np.isin(local, MONO_SKIPPED).any()
+
+
 @numba.njit(cache=True)
-def _project(E: np.ndarray, basis: np.ndarray, out: np.ndarray) -> None:
-    for m in range(5):
+def _project(E: np.ndarray, basis: np.ndarray, out: np.ndarray, nm: int = 5) -> None:
+    """out[m] = b_m : E for the first ``nm`` strain basis tensors."""
+    for m in range(nm):
         s = 0.0
         for i in range(3):
             for j in range(3):
@@ -87,10 +101,12 @@ def _pair_block(r: np.ndarray, basis: np.ndarray, out: np.ndarray) -> None:
 
 @numba.njit(cache=True)
 def _pair_block_into(r: np.ndarray, basis: np.ndarray, out: np.ndarray,
-                     scratch: np.ndarray) -> None:
+                     scratch: np.ndarray, mono: bool = False) -> None:
     """:func:`_pair_block` with its small work arrays in ``scratch`` (PAIR_SCRATCH floats): the
     pair loops call it once per pair, and a heap allocation per pair cost more than the
-    block itself (1 µs against ~0.3 µs)."""
+    block itself (1 µs against ~0.3 µs).  ``mono``: only the entries of the monolayer's
+    in-plane set are needed (:data:`MONO_SKIPPED` rows and columns are left 0: the strain
+    couplings of F_z, T_x, T_y and of b4, b5 are not computed)."""
     R2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2]
     R = math.sqrt(R2)
     e = scratch[0:3]
@@ -131,8 +147,9 @@ def _pair_block_into(r: np.ndarray, basis: np.ndarray, out: np.ndarray,
             out[i, 3 + j] = out[3 + i, j]
     E = scratch[3:12].reshape((3, 3))
     v = scratch[12:17]
+    nm = 3 if mono else 5  # strain components b_m computed
     # E(F) and US = -E(F)^T
-    for k in range(3):
+    for k in range(2 if mono else 3):
         ek = e[k]
         for i in range(3):
             for j in range(3):
@@ -140,12 +157,12 @@ def _pair_block_into(r: np.ndarray, basis: np.ndarray, out: np.ndarray,
                 fpi = (1.0 if i == k else 0.0) - e[i] * ek
                 fpj = (1.0 if j == k else 0.0) - e[j] * ek
                 E[i, j] = gx * (e[i] * e[j] - d / 3.0) * ek + gy * (e[i] * fpj + fpi * e[j])
-        _project(E, basis, v)
-        for m in range(5):
+        _project(E, basis, v, nm)
+        for m in range(nm):
             out[6 + m, k] = v[m]
             out[k, 6 + m] = -v[m]
     # E(T) and ΩS = E(T)^T;  T×e for T = unit k
-    for k in range(3):
+    for k in range(2 if mono else 0, 3):
         txe = scratch[17:20]
         txe[k] = 0.0
         k1 = (k + 1) % 3
@@ -156,13 +173,13 @@ def _pair_block_into(r: np.ndarray, basis: np.ndarray, out: np.ndarray,
         for i in range(3):
             for j in range(3):
                 E[i, j] = h * (e[i] * txe[j] + txe[i] * e[j])
-        _project(E, basis, v)
-        for m in range(5):
+        _project(E, basis, v, nm)
+        for m in range(nm):
             out[6 + m, 3 + k] = v[m]
             out[3 + k, 6 + m] = v[m]
     # E(S)
     Se = scratch[20:23]
-    for n in range(5):
+    for n in range(nm):
         for i in range(3):
             s = 0.0
             for j in range(3):
@@ -176,8 +193,8 @@ def _pair_block_into(r: np.ndarray, basis: np.ndarray, out: np.ndarray,
                 p1 = e[i] * (Se[j] - e[j] * eSe) + (Se[i] - e[i] * eSe) * e[j]
                 p2 = basis[n, i, j] - p0 - p1
                 E[i, j] = m0 * p0 + m1 * p1 + m2 * p2
-        _project(E, basis, v)
-        for m in range(5):
+        _project(E, basis, v, nm)
+        for m in range(nm):
             out[6 + m, 6 + n] = v[m]
 
 
@@ -219,7 +236,8 @@ def _make_grand_mobility(parallel: bool):  # one kernel source, serial and threa
     rng = numba.prange if parallel else range
 
     @numba.njit(cache=True, parallel=parallel)
-    def kernel(x: np.ndarray, basis: np.ndarray, where: np.ndarray, size: int) -> np.ndarray:
+    def kernel(x: np.ndarray, basis: np.ndarray, where: np.ndarray, size: int,
+               mono: bool) -> np.ndarray:
         n = x.shape[0]
         M = np.zeros((size, size))
         for a in rng(n):
@@ -233,7 +251,7 @@ def _make_grand_mobility(parallel: bool):  # one kernel source, serial and threa
                     continue
                 for k in range(3):
                     r[k] = x[a, k] - x[b, k]
-                _pair_block_into(r, basis, blk, scratch)
+                _pair_block_into(r, basis, blk, scratch, mono)
                 # each iteration owns the rows of sphere a: no write conflicts
                 _scatter(M, blk, a, b, n, where)
         return M
@@ -279,4 +297,4 @@ def grand_mobility(positions: np.ndarray, components: np.ndarray | None = None) 
     where = position_map(11 * n, c)
     size = c.size
     kernel = _grand_mobility_parallel if n >= PARALLEL_MIN_SPHERES else _grand_mobility_serial
-    return kernel(x, BASIS, where, size)
+    return kernel(x, BASIS, where, size, needs_only_monolayer(c, n))

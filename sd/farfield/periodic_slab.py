@@ -65,7 +65,7 @@ import numpy as np
 from sd.dynamics.assembly import position_map
 from sd.farfield.blake import _SCALE as _BLAKE_SCALE
 from sd.farfield.blake import SIGNS
-from sd.farfield.mobility import BASIS
+from sd.farfield.mobility import BASIS, needs_only_monolayer
 from sd.farfield.periodic_slab_kernels import (
     _fourier_sum,
     _oseen_blake,
@@ -127,7 +127,7 @@ def periodic_rpb(x: np.ndarray, H: float, Lx: float, Lz: float,
     if kernel:
         where = position_map(11 * n, c)
         return _rpb_kernel(x, float(H), float(Lx), float(Lz), BASIS, _BLAKE_SCALE, SIGNS,
-                           where, c.size)
+                           where, c.size, needs_only_monolayer(c, n))
     return _rpb_by_copies(x, H, Lx, Lz, c)
 
 

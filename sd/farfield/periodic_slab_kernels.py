@@ -429,10 +429,11 @@ def _fourier_modes(x: np.ndarray, H: float, kx: np.ndarray, kz: np.ndarray,
 
 @numba.njit(cache=True, parallel=True)
 def _rpb_kernel(x: np.ndarray, H: float, Lx: float, Lz: float, basis: np.ndarray,
-                scale: np.ndarray, signs: np.ndarray, where: np.ndarray, size: int
-                ) -> np.ndarray:
+                scale: np.ndarray, signs: np.ndarray, where: np.ndarray, size: int,
+                mono: bool) -> np.ndarray:
     """M_RPB of every pair at its nearest image: the pairs b ≥ a, each block scattered with
-    its transpose (M is symmetric: Swan & Brady's RPB is reciprocal), rows balanced."""
+    its transpose (M is symmetric: Swan & Brady's RPB is reciprocal), rows balanced;
+    ``mono``: only the monolayer's in-plane entries are kept (``where``)."""
     n = x.shape[0]
     M = np.zeros((size, size))
     for t in numba.prange(2 * ((n + 1) // 2)):
@@ -455,7 +456,7 @@ def _rpb_kernel(x: np.ndarray, H: float, Lx: float, Lz: float, basis: np.ndarray
             if b == a:
                 _self_block(blk)
             else:
-                _pair_block_into(r, basis, blk, scratch)
+                _pair_block_into(r, basis, blk, scratch, mono)
             # lower plane y = 0 (frame as is), upper plane y = H (reflected, parities)
             for wall in range(2):
                 for k in range(3):
