@@ -176,7 +176,9 @@ def _periodic_wall_study() -> dict[str, Any]:
             "gamma_cell_ratio_rows": 0.91} for a in (2, 4, 8) for p in pos]
     t = np.linspace(0, 30, 40)
     runs = [{"a_r": a, "L2l": p, "trace": {"t": t.tolist(), "y": (2 * a * p + 0.1 * np.sin(
-        t / 5)).tolist()}} for a in (2, 4, 8) for p in pos]
+        t / 5)).tolist(), "theta": (t / 5).tolist(), "eta": (1.001 + 1e-3 * np.sin(
+            2 * t / 5) ** 2).tolist(), "period_window": [0.0, 30.0]}}
+            for a in (2, 4, 8) for p in pos]
     return {"table": tab, "runs": runs,
             "claims": [{"claim_id": "pole-vault", "cell": "periodic planes", "a_r": 4,
                         "found": "reproduced", "detail": "amplitude 0.18a"}]}

@@ -175,9 +175,9 @@ def wall_study_periodic(case: dict[str, Any], outdir: Path) -> list[tuple[str, s
     """Period against L/2l (Fig 4 analogue) and centroid traces (Fig 5) in the periodic
     no-slip cell."""
     tab = case["data"]["table"]
-    fig, axes = panels(2, 1, width=11.0, height=4.2)
+    fig, axes = panels(3, 1, width=15.0, height=4.2)
     ax = axes[0][0]
-    for i, a in enumerate(sorted({r["a_r"] for r in tab})):
+    for a in sorted({r["a_r"] for r in tab}):
         rr = sorted((r for r in tab if r["a_r"] == a), key=lambda r: r["L2l"])
         line, = ax.plot([r["L2l_actual"] for r in rr], [r["T_over_unbounded"] for r in rr],
                         "o-", ms=4, label=f"a_r = {a}, periodic planes")
@@ -202,13 +202,30 @@ def wall_study_periodic(case: dict[str, Any], outdir: Path) -> list[tuple[str, s
     ax.set_ylabel("(y_c − y_c(0)) / 2l [–]")
     ax.set_title("centroid at L/2l = 0.75: pole vaulting (Fig 5 analogue)")
     legend(ax, fontsize=7)
+    ax = axes[0][2]
+    for r in case["data"]["runs"]:
+        tr = r["trace"]
+        if abs(r["L2l"] - 0.75) > 1e-9 or "eta" not in tr or "theta" not in tr:
+            continue
+        w0, w1 = tr.get("period_window", [tr["t"][0], tr["t"][-1]])
+        t = np.asarray(tr["t"])
+        sel = (t >= w0) & (t <= w1)
+        th = np.degrees(np.mod(np.asarray(tr["theta"])[sel], np.pi))
+        order = np.argsort(th)
+        eta = np.asarray(tr["eta"])[sel]
+        ax.plot(th[order], (eta[order] - 1.0) * 1e3, lw=0.9, label=f"a_r = {r['a_r']}")
+    ax.set_xlabel("θ [deg]")
+    ax.set_ylabel("(η_r − 1) × 10³ [–]")
+    ax.set_title("wall shear force as η_r against θ, L/2l = 0.75 (Fig 8a analogue)")
+    legend(ax, fontsize=7)
     return [(save_figure(fig, outdir, "periodic_wall_study.png"),
              "One fiber between smooth no-slip planes periodic in x and z (H = 40, "
              "80 × 8; solid) and between the paper's row walls (dashed, each at its cell's "
              "measured shear rate). Left: period relative to unbounded shear against the "
              "centroid's distance from the lower wall, a_r = 2, 4, 8 (L/2l = 5 is capped at "
-             "mid-gap). Right: centroid height against strain at L/2l = 0.75, periodic "
-             "planes.")]
+             "mid-gap). Middle: centroid height against strain at L/2l = 0.75, periodic "
+             "planes. Right: η_r from the wall shear force (per 80 × 8 cell, one fiber) "
+             "against the fiber angle over one period at L/2l = 0.75, periodic planes.")]
 
 
 @section_text_for("periodic_wall_study")
