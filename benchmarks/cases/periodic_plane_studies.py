@@ -151,7 +151,7 @@ def periodic_wall_study(ctx: RunContext) -> CaseResult:
     import os
 
     from benchmarks.cases.wall_claims import evaluate
-    from benchmarks.cases.wall_study import POSITIONS, run_many
+    from benchmarks.cases.wall_study import POSITIONS, period_metric, run_many
 
     # both cells, each distinct run once: positions capped at mid-gap coincide for long
     # fibers (a_r = 4: L/2l = 2.5, 5; a_r = 8: 1.667, 2.5, 5)
@@ -182,13 +182,11 @@ def periodic_wall_study(ctx: RunContext) -> CaseResult:
         for k in ("t", "theta", "x", "y", "eta"):
             tr[k] = tr[k][::2]
         tag = f"a_r={r['a_r']} L/2l={r['L2l']:g}"
-        far = r["L2l_actual"] >= 2.5
-        metrics.append(Metric(
-            f"{tag}: T·γ̇/T_unbounded", r["T_over_unbounded"], 1.0, 0.02 if far else None,
-            kind="consistency" if far else "value",
-            reason="consistency check (sd against sd): ≥ 2.5 fiber lengths from both "
-            "planes the fiber turns as in unbounded shear (2 %, as in wall_study; the "
-            "cell's z-images of an 8-long fiber at L_z = 8 act at ~1-2 %)" if far else
+        metrics.append(period_metric(
+            f"{tag}: T·γ̇/T_unbounded", r,
+            "consistency check (sd against sd): ≥ 2.5 fiber lengths from both planes the "
+            "fiber turns as in unbounded shear (2 %, as in wall_study; the cell's z-images "
+            "of an 8-long fiber at L_z = 8 act at ~1-2 %)",
             "information: the wall effect on the period (paper Fig 4)"))
         metrics.append(info_metric(f"{tag}: T/T_JHP", r["T_over_jhp"], 1.0,
                                    reason="against Jeffery + Harris-Pitman (paper eq 11)"))
@@ -200,13 +198,11 @@ def periodic_wall_study(ctx: RunContext) -> CaseResult:
     # the paper's row cell beside it: the same fibers, positions and period window
     for r, q in zip(rows, rows_cell, strict=True):
         tag = f"a_r={r['a_r']} L/2l={r['L2l']:g}"
-        far = q["L2l_actual"] >= 2.5
-        metrics.append(Metric(
-            f"{tag}: row cell T·γ̇_cell/T_unbounded", q["T_over_unbounded"], 1.0,
-            0.02 if far else None, kind="consistency" if far else "value",
-            reason="consistency check (sd against sd), as in wall_study: far from the row "
-            "walls the fiber turns as in unbounded shear at the cell's measured shear rate "
-            "(2 %)" if far else "information: the row walls' effect on the period"))
+        metrics.append(period_metric(
+            f"{tag}: row cell T·γ̇_cell/T_unbounded", q,
+            "consistency check (sd against sd), as in wall_study: far from the row walls "
+            "the fiber turns as in unbounded shear at the cell's measured shear rate (2 %)",
+            "information: the row walls' effect on the period"))
         metrics.append(info_metric(f"{tag}: rows/periodic period",
                                    q["T_over_unbounded"] / r["T_over_unbounded"], 1.0,
                                    reason="the paper's row walls against the periodic no-slip "

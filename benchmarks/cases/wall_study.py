@@ -38,6 +38,21 @@ GAP = 40.0
 POSITIONS = (0.625, 0.667, 0.75, 1.0, 1.667, 2.5, 5.0)
 
 
+#: Far from both walls (centroid ≥ 2.5 fiber lengths away) a fiber must turn as in
+#: unbounded shear at its cell's shear rate to 2 %: the consistency check of the wall cases
+FAR_L2L, FAR_TOL = 2.5, 0.02
+
+
+def period_metric(name: str, run: dict[str, Any], far_reason: str, near_reason: str
+                  ) -> Metric:
+    """T·γ̇_cell/T_unbounded of a run: a consistency check (FAR_TOL) when it is far from
+    both walls (``L2l_actual`` ≥ FAR_L2L), information otherwise."""
+    far = run["L2l_actual"] >= FAR_L2L
+    return Metric(name, run["T_over_unbounded"], 1.0, FAR_TOL if far else None,
+                  kind="consistency" if far else "value",
+                  reason=far_reason if far else near_reason)
+
+
 def run_fiber(a_r: int, L2l: float, dt_gamma: float = 0.1, spacing: float = 2.0,
               periods: float = 2.0, model: str = "spheres") -> dict[str, Any]:
     """Simulate one fiber and reduce its trajectory (see the module docstring).
@@ -181,15 +196,12 @@ def wall_study(ctx: RunContext) -> CaseResult:
             info_metric(f"{tag}: T/T_JHP", r["T_over_jhp"], 1.0,
                    reason="against Jeffery + Harris-Pitman at the nominal 2U/H "
                    "(the bumpy wall slips; see T·γ̇_cell)"),
-            Metric(f"{tag}: T·γ̇_cell/T_unbounded", r["T_over_unbounded"], 1.0,
-                   0.02 if r["L2l_actual"] >= 2.5 else None,
-                   kind="consistency" if r["L2l_actual"] >= 2.5 else "value",
-                   reason="consistency check (sd against sd's unbounded period): far from "
-                   "the walls (≥ 2.5 fiber lengths) the fiber turns as in unbounded shear at "
-                   "the cell's shear rate; 2 % = the wall effect allowed at H = 40 "
-                   "(wall_fiber_far: ≤ 1 %) plus the shear rate's variation across the "
-                   "fiber" if r["L2l_actual"] >= 2.5 else
-                   "information: the wall effect (paper Fig 4)"),
+            period_metric(f"{tag}: T·γ̇_cell/T_unbounded", r,
+                          "consistency check (sd against sd's unbounded period): far from "
+                          "the walls (≥ 2.5 fiber lengths) the fiber turns as in unbounded "
+                          "shear at the cell's shear rate; 2 % = the wall effect allowed at "
+                          "H = 40 (wall_fiber_far: ≤ 1 %) plus the shear rate's variation "
+                          "across the fiber", "information: the wall effect (paper Fig 4)"),
             Metric(f"{tag}: pole-vault amplitude [a]", r["amplitude"], 0.0, None,
                    absolute=True, reason="information (paper Fig 5)"),
             Metric(f"{tag}: θ of max F_y [deg]", r["fy_angle"], 60.0, None, absolute=True,
@@ -355,14 +367,11 @@ def wall_models(ctx: RunContext) -> CaseResult:
                           "eta_angle_rows": rs["eta_angle"], "eta_angle_plane": rp["eta_angle"]})
             # far: the centroid ≥ 2.5 fiber lengths from both planes (L/2l = 5 is capped
             # at mid-gap, so a_r = 6, 8 there are not far: 1.67, 1.25)
-            far = rp["L2l_actual"] >= 2.5
-            metrics.append(Metric(
-                f"{tag}: plane T·γ̇/T_unbounded", rp["T_over_unbounded"], 1.0,
-                0.02 if far else None, kind="consistency" if far else "value",
-                reason="consistency check (sd against sd): far from the planes (≥ 2.5 fiber "
-                "lengths from each) the fiber turns "
-                "as in unbounded shear: 2 %, as for the row walls (wall_study)" if far else
-                "information: the smooth-wall effect on the period"))
+            metrics.append(period_metric(
+                f"{tag}: plane T·γ̇/T_unbounded", rp,
+                "consistency check (sd against sd): far from the planes (≥ 2.5 fiber "
+                "lengths from each) the fiber turns as in unbounded shear: 2 %, as for the "
+                "row walls (wall_study)", "information: the smooth-wall effect on the period"))
             metrics.append(info_metric(
                 f"{tag}: rows/plane period", rs["T_over_unbounded"] / rp["T_over_unbounded"],
                 1.0, reason="the two wall models' periods (each at its "
