@@ -207,51 +207,70 @@ def _mixed_schur_route(
     na = M.shape[0]
     k = P.shape[1]
     eps = np.finfo(float).eps * math.sqrt(na)
-    M32 = M.astype(np.float32)
-    Mek = M32[nk:, :nk]
-    try:
-        with blas_threads(na):
-            cf_e = sla.cho_factor(M32[nk:, nk:], lower=False, check_finite=False)
-            W = sla.solve_triangular(cf_e[0], Mek, trans="T", lower=False,
-                                     check_finite=False)
-            S = sla.blas.ssyrk(-1.0, W, beta=1.0, c=M32[:nk, :nk], trans=1, lower=0)
+    # float32 copies of the blocks, C-ordered: Mee and Mkk are symmetric and Mkeᵀ = Mek, so
+    # their transposes are the Fortran-ordered operands LAPACK takes without another copy
+    Mee = np.ascontiguousarray(M[nk:, nk:], dtype=np.float32)
+    Mke = np.ascontiguousarray(M[:nk, nk:], dtype=np.float32)
+    Mkk = np.ascontiguousarray(M[:nk, :nk], dtype=np.float32)
+    with blas_threads(na):
+        U, info = sla.lapack.spotrf(Mee.T, lower=0, clean=0, overwrite_a=1)  # Mee = UᵀU
+        if info != 0:
+            return None
+        W = sla.blas.strsm(1.0, U, Mke.T, side=0, lower=0, trans_a=1)  # U⁻ᵀ Mek
+        S = sla.blas.ssyrk(-1.0, W, beta=1.0, c=Mkk.T, trans=1, lower=0, overwrite_c=1)
+        try:
             Sinv = _spd_inverse32(S)
-    except np.linalg.LinAlgError:
-        return None
-    del M32, S
+        except np.linalg.LinAlgError:
+            return None
+    del Mee, Mkk, S
 
     def m_inv(r: np.ndarray) -> np.ndarray:
         """M̃⁻¹ r from the float32 blocks (module docstring of _schur_route)."""
         r32 = r.astype(np.float32)
-        y = sla.solve_triangular(cf_e[0], r32[nk:], trans="T", lower=False,
-                                 check_finite=False)
+        y = sla.solve_triangular(U, r32[nk:], trans="T", lower=False, check_finite=False)
         g_k = Sinv @ (r32[:nk] - W.T @ y)
-        g_e = sla.cho_solve(cf_e, r32[nk:] - Mek @ g_k, check_finite=False)
+        g_e = sla.cho_solve((U, False), r32[nk:] - Mke.T @ g_k, check_finite=False)
         return np.concatenate([g_k, g_e]).astype(float)
 
     L = _lubrication_sparse(loc, blocks, na) if len(loc) else None
-    Rkk = Sinv.astype(float)
-    if L is not None:
-        add_pair_blocks(Rkk, np.where(loc < nk, loc, -1), blocks)
+    loc_k = np.where(loc < nk, loc, -1)
     Pk = P[:nk]
     perm = _permutation(Pk)
-    if perm is not None:
-        A = Rkk[np.ix_(perm, perm)]
-    else:
-        A = np.asarray(Pk.T @ np.asarray((Pk.T @ Rkk).T))
-    del Rkk
-    dK, b2 = None, F_ext  # (potrf reads A's upper triangle: no symmetrisation needed)
+    dK, b2 = None, F_ext
     if bt is not None:
         dK, db = bt.matrix_and_rhs(k)
-        A += dK
         b2 = F_ext - db
-    try:
-        cf_b = sla.cho_factor(A.astype(np.float32), lower=False, check_finite=False)
-    except np.linalg.LinAlgError:
-        cf_b = sla.cho_factor(A, lower=False, check_finite=False)
+    # the body matrix Ã = Pᵀ(S̃⁻¹ + L)P + ΔK, factored in float32 (its upper triangle)
+    if perm is not None:
+        # free spheres: Pᵀ A P q = r  ⇔  A (P q) = P r, so A is factored in the kinematic
+        # rows' order as it is (no gather of the dense matrix)
+        A = Sinv.copy(order="F")
+        if L is not None:
+            add_pair_blocks(A, loc_k, blocks)
+        if dK is not None:
+            A[np.ix_(perm, perm)] += dK
+    else:
+        Rkk = Sinv.astype(float)
+        if L is not None:
+            add_pair_blocks(Rkk, loc_k, blocks)
+        A = np.asarray(Pk.T @ np.asarray((Pk.T @ Rkk).T))
+        del Rkk
+        if dK is not None:
+            A += dK
+        A = np.asfortranarray(A, dtype=np.float32)
+    with blas_threads(na):
+        cb, info = sla.lapack.spotrf(A, lower=0, clean=0, overwrite_a=1)
+    if info != 0:
+        return None
 
     def body_inv(r: np.ndarray) -> np.ndarray:
-        return sla.cho_solve(cf_b, r.astype(cf_b[0].dtype), check_finite=False).astype(float)
+        """Ã⁻¹ r (float32 factor)."""
+        if perm is None:
+            return sla.cho_solve((cb, False), r.astype(np.float32),
+                                 check_finite=False).astype(float)
+        z = np.empty(k, dtype=np.float32)
+        z[perm] = r
+        return sla.cho_solve((cb, False), z, check_finite=False)[perm].astype(float)
 
     # norms for the backward errors (∞-norms; L's and ΔK's from their entries)
     # (LAPACK wrappers copy C-ordered arrays: Mᵀ is M's Fortran view, ‖Mᵀ‖₁ = ‖M‖∞)
@@ -263,7 +282,7 @@ def _mixed_schur_route(
     be = math.inf
     for step in range(max_steps + 1):
         v = np.asarray(P @ q).ravel() + w
-        r1 = v - M @ g
+        r1 = v - M @ g if step else v.copy()  # (g = 0 at the start)
         f = g + f_c
         if L is not None:
             f = f + L @ v

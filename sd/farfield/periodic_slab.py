@@ -225,19 +225,25 @@ def remainder(x: np.ndarray, split: SlabSplit, method: str = "auto") -> np.ndarr
     """Q by ``method``: "ewald" (:func:`oseen_remainder`), "table" (a monolayer only:
     :func:`sd.farfield.periodic_table.table_remainder`) or "auto" (the table for a monolayer
     of ≥ :data:`TABLE_MIN_SPHERES` spheres whose table fits :data:`TABLE_MAX_BYTES`)."""
+    if _table_applies(x, split, method):
+        return table_remainder(x, monolayer_table(split))
+    return oseen_remainder(x, split)
+
+
+def _table_applies(x: np.ndarray, split: SlabSplit, method: str) -> bool:
+    """Whether :func:`remainder` takes the table ("auto": a monolayer of ≥
+    TABLE_MIN_SPHERES spheres whose table fits TABLE_MAX_BYTES)."""
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     n = x.shape[0]
     mono = n > 0 and np.ptp(x[:, 2]) == 0.0
     if method == "auto":
-        method = ("table" if mono and n >= TABLE_MIN_SPHERES
-                  and table_nbytes(split) <= TABLE_MAX_BYTES else "ewald")
-    if method == "ewald":
-        return oseen_remainder(x, split)
-    if not mono:
+        return bool(mono and n >= TABLE_MIN_SPHERES
+                    and table_nbytes(split) <= TABLE_MAX_BYTES)
+    if method == "table" and not mono:
         raise ValueError("method='table' needs a monolayer (every sphere at one z); "
                          "use method='ewald' or 'auto'")
-    return table_remainder(x, monolayer_table(split))
+    return method == "table"
 
 
 def periodic_plane_mobility(x: np.ndarray, H: float, Lx: float, Lz: float,
@@ -253,9 +259,11 @@ def periodic_plane_mobility(x: np.ndarray, H: float, Lx: float, Lz: float,
         return np.zeros((c.size, c.size))
     M = periodic_rpb(x, H, Lx, Lz, c)
     sp = choose_split(H, Lx, Lz) if split is None else split
+    rows = position_map(11 * n, c)[: 3 * n]
+    if _table_applies(x, sp, method):  # added in place, straight into M's U–F rows
+        table_remainder(x, monolayer_table(sp), out=M, rows=rows)
+        return M
     Q = remainder(x, sp, method)
-    where = position_map(11 * n, c)
-    rows = where[: 3 * n]
     keep = np.flatnonzero(rows >= 0)
     M[np.ix_(rows[keep], rows[keep])] += Q[np.ix_(keep, keep)]
     return M

@@ -311,10 +311,15 @@ def _ranges(xs: np.ndarray, lo: float, hi: float, Lx: float, out: np.ndarray) ->
 
 
 @numba.njit(cache=True, parallel=True, fastmath=True)
-def _table_eval(x: np.ndarray, xs: np.ndarray, Lx: float, values: np.ndarray, x0: float,
-                hx: float, hy: float, p: int, window: int) -> np.ndarray:
-    """Q (3n × 3n) of a monolayer from the table (module docstring); ``values`` flattened
-    to (n_x, n_y, 5 n_y); ``x`` sorted by ``xs``, its x wrapped into [0, L_x).
+def _table_eval(x: np.ndarray, xs: np.ndarray, order: np.ndarray, rows: np.ndarray,
+                out: np.ndarray, Lx: float, values: np.ndarray, x0: float, hx: float,
+                hy: float, p: int, window: int) -> None:
+    """out[rows[3a + u], rows[3b + v]] += Q_ab,uv of a monolayer from the table (module
+    docstring), for the spheres a, b and components u, v whose ``rows`` are ≥ 0 (a
+    mobility's U–F rows, or 0 … 3n − 1 for Q alone); ``values`` flattened to
+    (n_x, n_y, 5 n_y); ``x`` sorted by ``xs``, its x wrapped into [0, L_x), sphere i of
+    the sorted order being sphere ``order[i]``.  Each pair's block and its transpose
+    (reciprocity) are added by the one thread that computes it.
 
     The pairs i ≤ j are visited by groups of rows i with the same y stencil, and within a
     group by windows of |Δx| (``window`` grid steps): the table rows a group's pairs in one
@@ -327,17 +332,16 @@ def _table_eval(x: np.ndarray, xs: np.ndarray, Lx: float, values: np.ndarray, x0
     """
     n = x.shape[0]
     nx, ny = values.shape[0], values.shape[1]
-    out = np.zeros((3 * n, 3 * n))
     L = 5 * (p + 1)
     # the y stencil of every sphere (first node, weights), and the rows grouped by it
     sy = np.empty(n, dtype=np.int64)
     wy = np.empty((n, p + 1))
     for i in range(n):
         sy[i] = _stencil(x[i, 1] / hy, ny, p, wy[i])
-    rows = np.argsort(sy, kind="mergesort")
+    by_y = np.argsort(sy, kind="mergesort")
     starts = [0]
     for t in range(1, n):
-        if sy[rows[t]] != sy[rows[t - 1]]:
+        if sy[by_y[t]] != sy[by_y[t - 1]]:
             starts.append(t)
     starts.append(n)
     width = window * hx
@@ -354,7 +358,7 @@ def _table_eval(x: np.ndarray, xs: np.ndarray, Lx: float, values: np.ndarray, x0
             hi = (w + 1) * width if w < n_win - 1 else np.inf
             span = min(hi, 0.5 * Lx) + pad
             for t in range(starts[g], starts[g + 1]):
-                i = rows[t]
+                i = by_y[t]
                 si = sy[i]
                 for side in range(2):  # x_j left of x_i, then right of it
                     if side == 0:
@@ -367,6 +371,10 @@ def _table_eval(x: np.ndarray, xs: np.ndarray, Lx: float, values: np.ndarray, x0
                             d -= Lx * round(d / Lx)
                             ad = abs(d)
                             if ad < lo or ad >= hi:  # another window's pair
+                                continue
+                            # each pair once: Δx ≥ 0 on the left side, < 0 on the right
+                            # (the padded ranges of the two sides overlap)
+                            if (d < 0.0) != (side == 1):
                                 continue
                             # xy, yx odd in Δx (and exactly 0 at Δx = 0: x → −x)
                             sg = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else 0.0)
@@ -388,25 +396,25 @@ def _table_eval(x: np.ndarray, xs: np.ndarray, Lx: float, values: np.ndarray, x0
                             blk[1, 0] = sg * r[2]
                             blk[1, 1] = r[3]
                             blk[2, 2] = r[4]
+                            oi, oj = 3 * order[i], 3 * order[j]
                             for u in range(3):
+                                ru = rows[oi + u]
+                                if ru < 0:
+                                    continue
                                 for v in range(3):
-                                    out[3 * i + u, 3 * j + v] = blk[u, v]
-    _mirror_blocks(out)
-    return out
+                                    cv = rows[oj + v]
+                                    if cv < 0:
+                                        continue
+                                    out[ru, cv] += blk[u, v]
+                                    if j != i:
+                                        out[cv, ru] += blk[u, v]
 
 
-@numba.njit(cache=True)
-def _mirror_blocks(out: np.ndarray) -> None:
-    """Fill the blocks j < i with the transposes of the blocks (j, i) (reciprocity; the
-    pair loop writes each pair once, in row order, which keeps its stores in cache)."""
-    n3 = out.shape[0]
-    for r in range(n3):
-        for c in range(3 * (r // 3)):
-            out[r, c] = out[c, r]
-
-
-def table_remainder(x: np.ndarray, table: MonolayerTable) -> np.ndarray:
-    """Q (3n × 3n, U–F rows) of the monolayer at ``x`` (one z) from ``table``."""
+def table_remainder(x: np.ndarray, table: MonolayerTable, out: np.ndarray | None = None,
+                    rows: np.ndarray | None = None) -> np.ndarray:
+    """Q (3n × 3n, U–F rows) of the monolayer at ``x`` (one z) from ``table``; or, given
+    ``out`` and ``rows`` (the row of each of the 3n U–F components in ``out``, −1: not
+    kept), Q added into ``out`` in place (a mobility: no 3n × 3n array, no gathers)."""
     x = np.ascontiguousarray(x, dtype=float)
     if x.shape[0] and np.ptp(x[:, 2]) != 0.0:
         raise ValueError("the table holds monolayers only (every sphere at one z)")
@@ -419,9 +427,14 @@ def table_remainder(x: np.ndarray, table: MonolayerTable) -> np.ndarray:
     xw = x[:, 0] - sp.Lx * np.floor(x[:, 0] / sp.Lx)
     xw[xw >= sp.Lx] = 0.0  # −1e-17 + L_x rounds to L_x
     order = np.argsort(xw, kind="stable")
-    Qs = _table_eval(x[order], xw[order], sp.Lx, flat, table.x0, table.hx, table.hy,
-                     table.degree, WINDOW_STEPS)
-    inv = np.empty(3 * order.size, dtype=np.int64)
-    inv[(3 * order[:, None] + np.arange(3)).ravel()] = np.arange(3 * order.size)
-    return Qs[np.ix_(inv, inv)]
+    n = x.shape[0]
+    if out is None:
+        out = np.zeros((3 * n, 3 * n))
+        rows = np.arange(3 * n)
+    elif rows is None or rows.shape != (3 * n,):
+        raise ValueError(f"rows must give the row in out of each of the {3 * n} U-F "
+                         "components")
+    _table_eval(x[order], xw[order], order, np.asarray(rows, dtype=np.int64), out, sp.Lx,
+                flat, table.x0, table.hx, table.hy, table.degree, WINDOW_STEPS)
+    return out
 
