@@ -654,8 +654,19 @@ def periodic_plane_speed(ctx: RunContext) -> CaseResult:
         sd.solve(s)  # first call: compilation for a new size and the cell's table, not timed
         t_first = time.perf_counter() - t0
         tt = best_time(lambda s=s: sd.solve(s), 2 if n >= 1000 else 3)
-        rows.append({"N": n, "Lx": Lx, "time_s": tt, "first_s": t_first})
-        ctx.progress(f"N={n}: {tt:.3f} s")
+        info = sd.solve(s).solve_info or {}
+        rows.append({"N": n, "Lx": Lx, "time_s": tt, "first_s": t_first,
+                     "route": info.get("route"), "steps": info.get("steps")})
+        ctx.progress(f"N={n}: {tt:.3f} s ({info.get('route')})")
+    # the float64 Schur route on the largest system, same run: what the mixed route saves
+    from sd.dynamics.solver import solve_configuration
+
+    c_l, a_l = s.body_centers(), s.body_angles()
+    t64 = best_time(lambda: solve_configuration(s, c_l, a_l, True, route="schur"), 1)
+    metrics.append(info_metric("periodic planes, N=1000: one solve by the float64 Schur route",
+                               t64, rows[-1]["time_s"], timing=True, unit="s",
+                               reason="the same system without the mixed-precision route "
+                               "(auto's choice from 1200 rows)"))
     p = float(np.polyfit(np.log([r["N"] for r in rows]), np.log([r["time_s"] for r in rows]),
                          1)[0])
     metrics.append(timing_metric("periodic planes, N=1000 (Lx=267): one solve",
@@ -665,4 +676,5 @@ def periodic_plane_speed(ctx: RunContext) -> CaseResult:
                                "its Cholesky (N³) on 2 cores"))
     return CaseResult(metrics=metrics, params={"phi": phi},
                       data={"rows": rows, "t300_periodic": t_p, "t300_rows": t_r, "t_fiber8": t8,
-                            "t300_first": t_first300, "t300_ewald_q": t_ewald})
+                            "t300_first": t_first300, "t300_ewald_q": t_ewald,
+                            "t1000_float64": t64})

@@ -154,10 +154,14 @@ def speed_text(case: dict[str, Any]) -> str:
         lines[0] += (f" The first solve in the cell, which builds its table of the periodic "
                      f"remainder Q, takes {d['t300_first']:.2f} s; Q by the Ewald pair sums "
                      f"instead would cost {d['t300_ewald_q']:.2f} s per solve.")
-    lines += ["", "| N | L_x | one solve [s] | first solve (table, compile) [s] |",
-              "|---|---|---|---|"]
+    lines += ["", "| N | L_x | one solve [s] | first solve (table, compile) [s] | dense route |",
+              "|---|---|---|---|---|"]
     lines += [f"| {r['N']} | {r['Lx']:.0f} | {r['time_s']:.3f} | "
-              f"{r.get('first_s', float('nan')):.2f} |" for r in d["rows"]]
+              f"{r.get('first_s', float('nan')):.2f} | {r.get('route') or '–'} |"
+              for r in d["rows"]]
+    if "t1000_float64" in d:
+        lines += ["", f"The largest system by the float64 Schur route instead, same run: "
+                  f"{d['t1000_float64']:.2f} s."]
     n = [r["N"] for r in d["rows"]]
     t = [r["time_s"] for r in d["rows"]]
     if len(n) > 1:
