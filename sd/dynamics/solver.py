@@ -26,13 +26,7 @@ from sd.bodies.stresslet import body_moment
 from sd.bodies.system import System, as_bool
 from sd.boundaries.base import SolveContext
 from sd.dynamics.assembly import add_pair_blocks, pair_locations, position_map, sphere_rows
-from sd.dynamics.linalg import (
-    _mirror_upper,
-    blas_threads,
-    spd_factor_solve,
-    spd_inverse,
-    spd_solve,
-)
+from sd.dynamics.linalg import blas_threads, spd_factor_solve, spd_inverse, spd_solve
 from sd.dynamics.state import State
 from sd.farfield.mobility import BASIS
 
@@ -164,14 +158,14 @@ MIXED_MAX_STEPS = 12
 
 
 def _spd_inverse32(S: np.ndarray) -> np.ndarray:
-    """Inverse of a float32 SPD matrix whose upper triangle holds it (potrf/potri)."""
+    """Inverse of a float32 SPD matrix whose upper triangle holds it (potrf/potri), in
+    the upper triangle of the result (the lower one is not set: read it with symv)."""
     c, info = sla.lapack.spotrf(S, lower=False, clean=False, overwrite_a=True)
     if info != 0:
         raise np.linalg.LinAlgError(f"Schur complement not positive definite (info={info})")
     inv, info = sla.lapack.spotri(c, lower=False, overwrite_c=True)
     if info != 0:
         raise np.linalg.LinAlgError(f"spotri failed (info={info})")
-    _mirror_upper(inv)
     return inv
 
 
@@ -228,7 +222,7 @@ def _mixed_schur_route(
         """M̃⁻¹ r from the float32 blocks (module docstring of _schur_route)."""
         r32 = r.astype(np.float32)
         y = sla.solve_triangular(U, r32[nk:], trans="T", lower=False, check_finite=False)
-        g_k = Sinv @ (r32[:nk] - W.T @ y)
+        g_k = sla.blas.ssymv(1.0, Sinv, r32[:nk] - W.T @ y, lower=0)
         g_e = sla.cho_solve((U, False), r32[nk:] - Mke.T @ g_k, check_finite=False)
         return np.concatenate([g_k, g_e]).astype(float)
 
@@ -243,14 +237,16 @@ def _mixed_schur_route(
     # the body matrix Ã = Pᵀ(S̃⁻¹ + L)P + ΔK, factored in float32 (its upper triangle)
     if perm is not None:
         # free spheres: Pᵀ A P q = r  ⇔  A (P q) = P r, so A is factored in the kinematic
-        # rows' order as it is (no gather of the dense matrix)
+        # rows' order as it is (no gather of the dense matrix); its upper triangle is read
         A = Sinv.copy(order="F")
         if L is not None:
-            add_pair_blocks(A, loc_k, blocks)
+            Lkk = L[:nk, :nk].tocoo()
+            np.add.at(A, (Lkk.row, Lkk.col), Lkk.data.astype(np.float32))
         if dK is not None:
             A[np.ix_(perm, perm)] += dK
     else:
         Rkk = Sinv.astype(float)
+        Rkk = np.triu(Rkk) + np.triu(Rkk, 1).T
         if L is not None:
             add_pair_blocks(Rkk, loc_k, blocks)
         A = np.asarray(Pk.T @ np.asarray((Pk.T @ Rkk).T))
