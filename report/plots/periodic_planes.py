@@ -273,7 +273,11 @@ def wall_study_periodic_text(case: dict[str, Any]) -> str:
                       f"{r['a_r']})" for r in sorted(near, key=lambda r: r["a_r"]))
                   + ": the rows' slip and their missing exact plane correction, at each "
                   "cell's own shear rate (the η_r columns differ also because the row "
-                  "walls feel the fluid layer below them, see the wall-force dilution)."]
+                  "walls feel the fluid layer below them, see the wall-force dilution). "
+                  "The bulk column of a three-cell comparison is T_unb itself "
+                  "(T γ̇/T_unb = 1): a near-wall period has no counterpart in the "
+                  "Lees–Edwards cell, whose one-fiber period is the unbounded one up to its "
+                  "periodic images."]
     longest = max(tab, key=lambda r: (r["a_r"], r["L2l_actual"]))
     lines += ["", f"The cell's z-images act on long fibers: at L_z = 8 an a_r = "
               f"{longest['a_r']} fiber (length {2 * longest['a_r']}) at L/2l = "
