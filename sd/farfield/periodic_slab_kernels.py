@@ -11,7 +11,6 @@ import math
 import numba
 import numpy as np
 
-from sd.farfield.blake import _scatter as _scatter_blake
 from sd.farfield.blake import _wall_block
 from sd.farfield.mobility import PAIR_SCRATCH, _pair_block_into, _self_block
 
@@ -429,12 +428,17 @@ def _fourier_modes(x: np.ndarray, H: float, kx: np.ndarray, kz: np.ndarray,
 
 @numba.njit(cache=True, parallel=True)
 def _rpb_kernel(x: np.ndarray, H: float, Lx: float, Lz: float, basis: np.ndarray,
-                scale: np.ndarray, signs: np.ndarray, where: np.ndarray, size: int,
-                mono: bool) -> np.ndarray:
+                scale: np.ndarray, signs: np.ndarray, rows: np.ndarray, act: np.ndarray,
+                size: int, mono: bool) -> np.ndarray:
     """M_RPB of every pair at its nearest image: the pairs b ≥ a, each block scattered with
-    its transpose (M is symmetric: Swan & Brady's RPB is reciprocal), rows balanced;
-    ``mono``: only the monolayer's in-plane entries are kept (``where``)."""
+    its transpose (M is symmetric: Swan & Brady's RPB is reciprocal), rows balanced.
+
+    ``rows[a, l]`` is the row of sphere a's local component l (0 … 10: U, Ω, b1 … b5) in
+    M (−1: not kept), ``act`` the local components kept for some sphere: only those
+    entries of a block are combined and scattered; ``mono``: the pair block may skip the
+    components outside the monolayer's in-plane set."""
     n = x.shape[0]
+    na = act.shape[0]
     M = np.zeros((size, size))
     for t in numba.prange(2 * ((n + 1) // 2)):
         a = _row(t, n)
@@ -466,11 +470,22 @@ def _rpb_kernel(x: np.ndarray, H: float, Lx: float, Lz: float, basis: np.ndarray
                     xa[1] = H - xa[1]
                     xb[1] = H - xb[1]
                 _wall_block(xa, xb, basis, scale, wb, work)
-                for i in range(11):
-                    for j in range(11):
+                for ii in range(na):
+                    i = act[ii]
+                    for jj in range(na):
+                        j = act[jj]
                         s = signs[i] * signs[j] if wall == 1 else 1.0
                         blk[i, j] += s * wb[i, j]
-            _scatter_blake(M, blk, a, b, n, where, False)
-            if b != a:
-                _scatter_blake(M, blk, b, a, n, where, True)  # block (b, a) = blkᵀ
+            for ii in range(na):
+                i = act[ii]
+                ra = rows[a, i]
+                if ra < 0:
+                    continue
+                for jj in range(na):
+                    cb = rows[b, act[jj]]
+                    if cb >= 0:
+                        v = blk[i, act[jj]]
+                        M[ra, cb] += v
+                        if b != a:
+                            M[cb, ra] += v  # block (b, a) = blkᵀ
     return M
