@@ -151,14 +151,14 @@ def periodic_wall_study(ctx: RunContext) -> CaseResult:
     import os
 
     from benchmarks.cases.wall_claims import evaluate
-    from benchmarks.cases.wall_study import POSITIONS, period_metric, run_many
+    from benchmarks.cases.wall_study import POSITIONS, centroid_height, period_metric, run_many
 
     # both cells, each distinct run once: positions capped at mid-gap coincide for long
     # fibers (a_r = 4: L/2l = 2.5, 5; a_r = 8: 1.667, 2.5, 5)
     wanted = [(m, a, p) for m in ("periodic", "spheres") for a in WALL_ARS for p in POSITIONS]
     jobs, job_of = [], {}
     for m, a, p in wanted:
-        key = (m, a, min(p * 2.0 * a, 20.0))
+        key = (m, a, centroid_height(a, p))
         if key not in job_of:
             job_of[key] = len(jobs)
             jobs.append((a, p, 0.1, 2.0, 1.0, m))
@@ -168,7 +168,7 @@ def periodic_wall_study(ctx: RunContext) -> CaseResult:
     done = run_many(jobs, workers)
 
     def run_at(m: str, a: int, p: float) -> dict[str, Any]:
-        r = dict(done[job_of[(m, a, min(p * 2.0 * a, 20.0))]])
+        r = dict(done[job_of[(m, a, centroid_height(a, p))]])
         r["L2l"] = p
         r["trace"] = dict(r["trace"])  # a coinciding position's run is shared
         return r

@@ -651,10 +651,10 @@ def periodic_plane_speed(ctx: RunContext) -> CaseResult:
         w = sd.Walls(gap=40.0, model="plane", length=Lx, depth=8.0)
         s = sd.random_suspension(walls=w, aspect_ratio=1, n_spheres=n, seed=3)
         t0 = time.perf_counter()
-        sd.solve(s)  # first call: compilation for a new size and the cell's table, not timed
+        # first call: compilation for a new size and the cell's table, not timed
+        info = sd.solve(s).solve_info or {}
         t_first = time.perf_counter() - t0
         tt = best_time(lambda s=s: sd.solve(s), 2 if n >= 1000 else 3)
-        info = sd.solve(s).solve_info or {}
         rows.append({"N": n, "Lx": Lx, "time_s": tt, "first_s": t_first,
                      "route": info.get("route"), "steps": info.get("steps")})
         ctx.progress(f"N={n}: {tt:.3f} s ({info.get('route')})")

@@ -53,6 +53,12 @@ def period_metric(name: str, run: dict[str, Any], far_reason: str, near_reason: 
                   reason=far_reason if far else near_reason)
 
 
+def centroid_height(a_r: int, L2l: float) -> float:
+    """The starting centroid height L of a fiber of a_r spheres at L/2l: at most mid-gap
+    (long fibers: several L/2l coincide there)."""
+    return min(L2l * 2.0 * a_r, 0.5 * GAP)
+
+
 def run_fiber(a_r: int, L2l: float, dt_gamma: float = 0.1, spacing: float = 2.0,
               periods: float = 2.0, model: str = "spheres") -> dict[str, Any]:
     """Simulate one fiber and reduce its trajectory (see the module docstring).
@@ -75,7 +81,7 @@ def run_fiber(a_r: int, L2l: float, dt_gamma: float = 0.1, spacing: float = 2.0,
     fit = {"gamma_ratio": 1.0} if plane else profile_fit(walls, np.linspace(8.0, GAP - 8.0, 7))
     g_cell = fit["gamma_ratio"] * g
     Tu = unbounded_period(a_r)  # γ̇T in unbounded shear
-    yc = min(L2l * 2.0 * a_r, 0.5 * GAP)  # at most mid-gap (long fibers: several L/2l coincide)
+    yc = centroid_height(a_r, L2l)
     system = sd.System(fibers=[sd.Fiber(a_r, (0.5 * walls.length, yc), math.pi / 2)],
                        walls=walls)
     # long enough for the first half turn and `periods` periods even if 1.5 times slower

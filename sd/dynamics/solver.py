@@ -227,7 +227,7 @@ def _mixed_schur_route(
         return np.concatenate([g_k, g_e]).astype(float)
 
     L = _lubrication_sparse(loc, blocks, na) if len(loc) else None
-    loc_k = np.where(loc < nk, loc, -1)
+    Lkk = L[:nk, :nk].tocoo() if L is not None else None
     Pk = P[:nk]
     perm = _permutation(Pk)
     dK, b2 = None, F_ext
@@ -239,16 +239,15 @@ def _mixed_schur_route(
         # free spheres: Pᵀ A P q = r  ⇔  A (P q) = P r, so A is factored in the kinematic
         # rows' order as it is (no gather of the dense matrix); its upper triangle is read
         A = Sinv.copy(order="F")
-        if L is not None:
-            Lkk = L[:nk, :nk].tocoo()
+        if Lkk is not None:
             np.add.at(A, (Lkk.row, Lkk.col), Lkk.data.astype(np.float32))
         if dK is not None:
             A[np.ix_(perm, perm)] += dK
     else:
         Rkk = Sinv.astype(float)
         Rkk = np.triu(Rkk) + np.triu(Rkk, 1).T
-        if L is not None:
-            add_pair_blocks(Rkk, loc_k, blocks)
+        if Lkk is not None:
+            np.add.at(Rkk, (Lkk.row, Lkk.col), Lkk.data)
         A = np.asarray(Pk.T @ np.asarray((Pk.T @ Rkk).T))
         del Rkk
         if dK is not None:
@@ -275,7 +274,6 @@ def _mixed_schur_route(
     nL = float(abs(L).sum(axis=1).max()) if L is not None else 0.0
     nK = float(np.abs(dK).sum(axis=1).max()) if dK is not None and k else 0.0
     q, g = np.zeros(k), np.zeros(na)
-    be = math.inf
     for step in range(max_steps + 1):
         v = np.asarray(P @ q).ravel() + w
         r1 = v - M @ g if step else v.copy()  # (g = 0 at the start)

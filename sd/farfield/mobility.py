@@ -70,12 +70,18 @@ def vec_to_sym(v: np.ndarray) -> np.ndarray:
 MONO_SKIPPED = (2, 3, 4, 9, 10)
 
 
-def needs_only_monolayer(components: np.ndarray, n: int) -> bool:
-    """True if the grand-layout ``components`` of n spheres hold none of MONO_SKIPPED."""
-    c = np.asarray(components)
-    local = np.where(c < 3 * n, c % 3, np.where(c < 6 * n, 3 + (c - 3 * n) % 3,
-                                               6 + (c - 6 * n) % 5))
-    return not np.isin(local, MONO_SKIPPED).any()
+def local_rows(where: np.ndarray, n: int) -> np.ndarray:
+    """(n, 11): the row of each sphere's local component (U 0–2, Ω 3–5, b 6–10) in the
+    active matrix, from the grand-layout map ``where`` (−1: not kept)."""
+    a = np.arange(n)[:, None]
+    grand = np.hstack([3 * a + np.arange(3), 3 * n + 3 * a + np.arange(3),
+                       6 * n + 5 * a + np.arange(5)])
+    return np.ascontiguousarray(where[grand])
+
+
+def needs_only_monolayer(rows: np.ndarray) -> bool:
+    """True if the :func:`local_rows` ``rows`` keep none of MONO_SKIPPED."""
+    return not (rows[:, list(MONO_SKIPPED)] >= 0).any()
 
 
 @numba.njit(cache=True)
@@ -297,4 +303,4 @@ def grand_mobility(positions: np.ndarray, components: np.ndarray | None = None) 
     where = position_map(11 * n, c)
     size = c.size
     kernel = _grand_mobility_parallel if n >= PARALLEL_MIN_SPHERES else _grand_mobility_serial
-    return kernel(x, BASIS, where, size, needs_only_monolayer(c, n))
+    return kernel(x, BASIS, where, size, needs_only_monolayer(local_rows(where, n)))

@@ -65,7 +65,7 @@ import numpy as np
 from sd.dynamics.assembly import position_map
 from sd.farfield.blake import _SCALE as _BLAKE_SCALE
 from sd.farfield.blake import SIGNS
-from sd.farfield.mobility import BASIS, needs_only_monolayer
+from sd.farfield.mobility import BASIS, local_rows, needs_only_monolayer
 from sd.farfield.periodic_slab_kernels import (
     _fourier_sum,
     _oseen_blake,
@@ -113,15 +113,6 @@ def _sphere_of(n: int, c: np.ndarray) -> np.ndarray:
 RPB_KERNEL_MIN_SPHERES = 150
 
 
-def _local_rows(where: np.ndarray, n: int) -> np.ndarray:
-    """(n, 11): the row of each sphere's local component (U 0–2, Ω 3–5, b 6–10) in the
-    active matrix, from the grand-layout map ``where`` (−1: not kept)."""
-    a = np.arange(n)[:, None]
-    grand = np.hstack([3 * a + np.arange(3), 3 * n + 3 * a + np.arange(3),
-                       6 * n + 5 * a + np.arange(5)])
-    return np.ascontiguousarray(where[grand])
-
-
 def periodic_rpb(x: np.ndarray, H: float, Lx: float, Lz: float,
                  components: np.ndarray | None = None, kernel: bool | None = None
                  ) -> np.ndarray:
@@ -135,10 +126,10 @@ def periodic_rpb(x: np.ndarray, H: float, Lx: float, Lz: float,
         kernel = n >= RPB_KERNEL_MIN_SPHERES
     if kernel:
         where = position_map(11 * n, c)
-        rows = _local_rows(where, n)
+        rows = local_rows(where, n)
         act = np.flatnonzero((rows >= 0).any(axis=0))
         return _rpb_kernel(x, float(H), float(Lx), float(Lz), BASIS, _BLAKE_SCALE, SIGNS,
-                           rows, act, c.size, needs_only_monolayer(c, n))
+                           rows, act, c.size, needs_only_monolayer(rows))
     return _rpb_by_copies(x, H, Lx, Lz, c)
 
 
