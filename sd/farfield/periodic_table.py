@@ -324,10 +324,8 @@ def _table_eval(x: np.ndarray, xs: np.ndarray, order: np.ndarray, rows: np.ndarr
     The pairs i ≤ j are visited by groups of rows i with the same y stencil, and within a
     group by windows of |Δx| (``window`` grid steps): the table rows a group's pairs in one
     window read then stay in cache (the pairs in order of x read the whole table once per
-    row i, ~7 GB at 1000 spheres, and were memory-bound).  Per pair, the (p + 1)² rows of
-    the Δx and y_i stencils are summed as contiguous runs of 5(p + 1) values (the y_j
-    stencil's nodes, five components each: SIMD), and the y_j weights applied last.
-    ``fastmath`` only reorders these sums; each pair's value does not depend on the order
+    row i, ~7 GB at 1000 spheres, and were memory-bound).  Per pair, :func:`_interpolate`;
+    ``fastmath`` only reorders its sums; each pair's value does not depend on the order
     the pairs are visited in.
     """
     n = x.shape[0]
@@ -376,38 +374,55 @@ def _table_eval(x: np.ndarray, xs: np.ndarray, order: np.ndarray, rows: np.ndarr
                             # (the padded ranges of the two sides overlap)
                             if (d < 0.0) != (side == 1):
                                 continue
+                            sx = _stencil((ad - x0) / hx, nx, p, wx)
+                            _interpolate(values, sx, wx, si, wy[i], 5 * sy[j], wy[j], acc, r)
                             # xy, yx odd in Δx (and exactly 0 at Δx = 0: x → −x)
                             sg = 1.0 if d > 0.0 else (-1.0 if d < 0.0 else 0.0)
-                            sx = _stencil((ad - x0) / hx, nx, p, wx)
-                            c0 = 5 * sy[j]
-                            acc[:] = 0.0
-                            for a in range(p + 1):
-                                for b in range(p + 1):
-                                    wab = wx[a] * wy[i, b]
-                                    run = values[sx + a, si + b, c0:c0 + L]
-                                    for m in range(L):
-                                        acc[m] += wab * run[m]
-                            r[:] = 0.0
-                            for e in range(p + 1):
-                                for c in range(5):
-                                    r[c] += wy[j, e] * acc[5 * e + c]
                             blk[0, 0] = r[0]
                             blk[0, 1] = sg * r[1]
                             blk[1, 0] = sg * r[2]
                             blk[1, 1] = r[3]
                             blk[2, 2] = r[4]
-                            oi, oj = 3 * order[i], 3 * order[j]
-                            for u in range(3):
-                                ru = rows[oi + u]
-                                if ru < 0:
-                                    continue
-                                for v in range(3):
-                                    cv = rows[oj + v]
-                                    if cv < 0:
-                                        continue
-                                    out[ru, cv] += blk[u, v]
-                                    if j != i:
-                                        out[cv, ru] += blk[u, v]
+                            _add_block(out, rows, 3 * order[i], 3 * order[j], blk, j != i)
+
+
+@numba.njit(cache=True, fastmath=True, inline="always")
+def _interpolate(values: np.ndarray, sx: int, wx: np.ndarray, si: int, wyi: np.ndarray,
+                 c0: int, wyj: np.ndarray, acc: np.ndarray, r: np.ndarray) -> None:
+    """r = the five components of one pair from its Δx, y_i and y_j stencils: the
+    (p + 1)² rows of the Δx and y_i stencils summed as contiguous runs of 5(p + 1) values
+    (the y_j stencil's nodes, five components each: SIMD), the y_j weights applied last."""
+    n1 = wx.shape[0]
+    L = acc.shape[0]
+    acc[:] = 0.0
+    for a in range(n1):
+        for b in range(n1):
+            wab = wx[a] * wyi[b]
+            run = values[sx + a, si + b, c0:c0 + L]
+            for m in range(L):
+                acc[m] += wab * run[m]
+    r[:] = 0.0
+    for e in range(n1):
+        for c in range(5):
+            r[c] += wyj[e] * acc[5 * e + c]
+
+
+@numba.njit(cache=True, inline="always")
+def _add_block(out: np.ndarray, rows: np.ndarray, oi: int, oj: int, blk: np.ndarray,
+               mirror: bool) -> None:
+    """out[rows[oi + u], rows[oj + v]] += blk[u, v] for the kept rows, and the transpose
+    block when ``mirror`` (reciprocity)."""
+    for u in range(3):
+        ru = rows[oi + u]
+        if ru < 0:
+            continue
+        for v in range(3):
+            cv = rows[oj + v]
+            if cv < 0:
+                continue
+            out[ru, cv] += blk[u, v]
+            if mirror:
+                out[cv, ru] += blk[u, v]
 
 
 def table_remainder(x: np.ndarray, table: MonolayerTable, out: np.ndarray | None = None,
